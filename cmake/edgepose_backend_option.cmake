@@ -1,0 +1,68 @@
+# SPDX-License-Identifier: Apache-2.0
+# Three-state backend options: EDGEPOSE_WITH_<LIB>=AUTO|ON|OFF.
+#   AUTO: build the backend when its library is found.
+#   ON:   the library is required; configuring fails without it.
+#   OFF:  never build it, even if the library is present.
+
+set_property(GLOBAL PROPERTY EDGEPOSE_BACKEND_SUMMARY "")
+
+# edgepose_backend_option(<LIB> <doc> <probe-command...>)
+# The probe is a CMake command list that sets <LIB>_FOUND. Sets EDGEPOSE_HAVE_<LIB>.
+macro(edgepose_backend_option lib doc)
+  set(EDGEPOSE_WITH_${lib} AUTO CACHE STRING "${doc}: AUTO, ON or OFF")
+  set_property(CACHE EDGEPOSE_WITH_${lib} PROPERTY STRINGS AUTO ON OFF)
+  string(TOUPPER "${EDGEPOSE_WITH_${lib}}" _ep_mode)
+  if(NOT _ep_mode MATCHES "^(AUTO|ON|OFF)$")
+    message(FATAL_ERROR "EDGEPOSE_WITH_${lib}='${EDGEPOSE_WITH_${lib}}': expected AUTO, ON or OFF")
+  endif()
+  set(EDGEPOSE_HAVE_${lib} OFF)
+  set(_ep_reason "disabled (EDGEPOSE_WITH_${lib}=OFF)")
+  if(NOT _ep_mode STREQUAL "OFF")
+    cmake_language(CALL edgepose_probe_${lib})
+    if(${lib}_FOUND)
+      set(EDGEPOSE_HAVE_${lib} ON)
+      set(_ep_reason "found ${${lib}_DESCRIPTION}")
+    elseif(_ep_mode STREQUAL "ON")
+      message(FATAL_ERROR "EDGEPOSE_WITH_${lib}=ON but ${lib} was not found: install it "
+                          "(see README, 'Setting up') or set EDGEPOSE_WITH_${lib}=AUTO")
+    else()
+      set(_ep_reason "not found")
+    endif()
+  endif()
+  set_property(GLOBAL APPEND PROPERTY EDGEPOSE_BACKEND_SUMMARY "${lib}|${_ep_mode}|${_ep_reason}")
+endmacro()
+
+# edgepose_backend_note(<LIB> <what is built from it>)
+# Records which targets a found library feeds, for the summary.
+function(edgepose_backend_note lib what)
+  set_property(GLOBAL APPEND PROPERTY EDGEPOSE_BACKEND_USES "${lib}|${what}")
+endfunction()
+
+function(edgepose_print_summary)
+  get_property(rows GLOBAL PROPERTY EDGEPOSE_BACKEND_SUMMARY)
+  get_property(uses GLOBAL PROPERTY EDGEPOSE_BACKEND_USES)
+  message(STATUS "")
+  message(STATUS "edgepose ${PROJECT_VERSION} configure summary (${CMAKE_SYSTEM_PROCESSOR}, ${CMAKE_BUILD_TYPE})")
+  foreach(row IN LISTS rows)
+    string(REPLACE "|" ";" f "${row}")
+    list(GET f 0 lib)
+    list(GET f 1 mode)
+    list(GET f 2 reason)
+    set(built "")
+    foreach(u IN LISTS uses)
+      string(REPLACE "|" ";" g "${u}")
+      list(GET g 0 ulib)
+      list(GET g 1 uwhat)
+      if(ulib STREQUAL lib AND EDGEPOSE_HAVE_${lib})
+        string(APPEND built " -> ${uwhat}")
+      endif()
+    endforeach()
+    if(EDGEPOSE_HAVE_${lib} AND built STREQUAL "")
+      set(built " -> no backend uses it yet")
+    endif()
+    string(SUBSTRING "${lib}            " 0 10 lib_padded)
+    message(STATUS "  ${lib_padded} ${mode}: ${reason}${built}")
+  endforeach()
+  message(STATUS "  always built: core, HAL interfaces, mock and replay backends, edgepose CLI")
+  message(STATUS "")
+endfunction()

@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "edgepose/hal/replay/file_scan_source.hpp"
+
+#include <array>
+
+#include "edgepose/hal/replay/file_bytes.hpp"
+
+namespace edgepose::hal::replay {
+
+using core::Errc;
+using core::fail;
+using core::make_error;
+using core::Point;
+
+namespace {
+// Widest point record a binary_compressed PCD may hold per point (x y z as doubles plus
+// a handful of extra fields); sizes the decompression scratch.
+constexpr std::size_t kMaxBytesPerPoint = 64;
+}  // namespace
+
+std::string_view FileScanSource::backend() const noexcept {
+  if (!config_.format) return "replay";
+  switch (*config_.format) {
+    case CloudFormat::kitti_bin: return "replay-kitti";
+    case CloudFormat::pcd: return "replay-pcd";
+    case CloudFormat::ply: return "replay-ply";
+  }
+  return "replay";
+}
+
+core::Status FileScanSource::on_configure() {
+  if (config_.max_points == 0 || config_.max_file_bytes == 0) {
+    return fail(make_error(Errc::invalid_config, "replay", "%s: max_points and max_file_bytes must be > 0",
+                           config_.path.c_str()));
+  }
+  // Index i of kExtensions is the extension of CloudFormat i; no format means any of them.
+  static constexpr std::array<std::string_view, 3> kExtensions = {".bin", ".pcd", ".ply"};
+  const std::span<const std::string_view> wanted =
+      config_.format ? std::span(kExtensions).subspan(static_cast<std::size_t>(*config_.format), 1) : std::span(kExtensions);
+  EDGEPOSE_TRY(files_.open(config_.path, wanted));
+  files_.set_loop(config_.loop);
+  pacer_.set_rate_hz(config_.rate_hz);
+  file_bytes_ = std::make_unique<std::byte[]>(config_.max_file_bytes);
+  scratch_bytes_ = config_.max_points * kMaxBytesPerPoint;
+  scratch_ = std::make_unique<std::byte[]>(scratch_bytes_);
+  return pool_.configure(config_.buffers, config_.max_points * sizeof(Point));
+}
+
+core::Status FileScanSource::on_start() {
+  files_.rewind();
+  pacer_.restart();
+  return {};
+}
+
+core::Result<Scan> FileScanSource::on_acquire(std::int64_t timeout_ns) noexcept {
+  EDGEPOSE_TRY(pacer_.wait(timeout_ns).map_error([this](const core::Error& e) {
+    ++stats_.timeouts;
+    return e;
+  }));
+  const char* path = files_.next();
+  if (path == nullptr) return fail(make_error(Errc::end_of_stream, "replay", "%s: all files played", config_.path.c_str()));
+
+  auto id = pool_.acquire();
+  if (!id) {
+    ++stats_.busy;
+    return fail(id.error());
+  }
+  auto reject = [&](const core::Error& e) {
+    (void)pool_.release(*id);
+    ++stats_.corrupt;
+    last_error_ = e;
+    return fail(e);
+  };
+  auto bytes = read_file_into(path, {file_bytes_.get(), config_.max_file_bytes});
+  if (!bytes) return reject(bytes.error());
+  const auto format = config_.format ? config_.format : cloud_format_from_path(path);
+  if (!format) return reject(make_error(Errc::unsupported, "replay", "%s: unknown point-cloud extension", path));
+  auto* points = reinterpret_cast<Point*>(pool_.buffer(*id).data());
+  auto parsed = parse_point_cloud(*format, {file_bytes_.get(), *bytes}, {points, config_.max_points},
+                                  {scratch_.get(), scratch_bytes_}, path);
+  if (!parsed) return reject(parsed.error());
+  stats_.points_dropped += parsed->points_dropped;
+  ++stats_.delivered;
+
+  Scan scan;
+  scan.buffer_id = *id;
+  scan.view.points = {points, parsed->points_stored};
+  scan.view.fields = parsed->fields;
+  scan.view.meta.sequence = sequence_++;
+  scan.view.meta.stamp.t_sample_ns = scan.view.meta.stamp.t_host_ns = core::monotonic_now_ns();
+  return scan;
+}
+
+core::Status FileScanSource::on_release(const Scan& scan) noexcept { return pool_.release(scan.buffer_id); }
+
+}  // namespace edgepose::hal::replay

@@ -1,0 +1,28 @@
+# SPDX-License-Identifier: Apache-2.0
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Real sensor data shared beside the checkout (CI has it at the same relative path).
+get_filename_component(EDGEPOSE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+set(EDGEPOSE_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# edgepose_test(<name> LABEL <label> SOURCES ... DEPS ...)
+# One GTest binary, discovered at test time (works under CMAKE_CROSSCOMPILING_EMULATOR).
+function(edgepose_test name)
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    EDGEPOSE_SHARED_DATA_DIR="${EDGEPOSE_SHARED_DATA_DIR}"
+    EDGEPOSE_TEST_DATA_DIR="${EDGEPOSE_TEST_DATA_DIR}"
+    EDGEPOSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    EDGEPOSE_CLI="$<TARGET_FILE:edgepose>")
+  edgepose_target_defaults(${name})
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${ARG_LABEL}
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(contract)
+add_subdirectory(alloc)
+add_subdirectory(integration)

@@ -1,0 +1,28 @@
+# SPDX-License-Identifier: Apache-2.0
+# The runtime (board files, backend registry, runner) as a library the tests link, and the CLI.
+add_library(edgepose_runtime src/board_file.cpp src/backend_registry.cpp src/runner.cpp src/cli_args.cpp
+            src/json_line.cpp)
+add_library(edgepose::runtime ALIAS edgepose_runtime)
+target_include_directories(edgepose_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
+target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_replay edgepose::est_scan_centroid PRIVATE yaml-cpp)
+edgepose_target_defaults(edgepose_runtime)
+
+# Which backends this binary has, for `edgepose version`.
+get_property(summary GLOBAL PROPERTY EDGEPOSE_BACKEND_SUMMARY)
+set(built_backends "mock replay")
+foreach(row IN LISTS summary)
+  string(REPLACE "|" ";" f "${row}")
+  list(GET f 0 lib)
+  if(EDGEPOSE_HAVE_${lib})
+    string(TOLOWER "${lib}" lib)
+    string(APPEND built_backends " ${lib}-found")
+  endif()
+endforeach()
+
+add_executable(edgepose src/main.cpp src/commands.cpp src/cmd_run.cpp src/cmd_version.cpp src/cmd_board.cpp
+               src/cmd_cloud_info.cpp)
+target_link_libraries(edgepose PRIVATE edgepose::runtime)
+target_compile_definitions(edgepose PRIVATE
+  EDGEPOSE_VERSION="${PROJECT_VERSION}" EDGEPOSE_ARCH="${CMAKE_SYSTEM_PROCESSOR}"
+  EDGEPOSE_BACKENDS="${built_backends}")
+edgepose_target_defaults(edgepose)

@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "backend_registry.hpp"
+
+#include <array>
+
+#include "edgepose/hal/replay/file_scan_source.hpp"
+#include "edgepose/hal/replay/pose_file_sink.hpp"
+
+namespace edgepose::tools {
+
+using core::Errc;
+using core::fail;
+using core::make_error;
+
+namespace {
+// The single list of backend names. Known-but-not-built entries let a board for real hardware
+// validate on any machine, and make `edgepose run` say what is missing instead of "unknown".
+constexpr std::array<BackendInfo, 18> kBackends = {{
+    {"replay-kitti", BackendRole::scan, true, true, ""},
+    {"replay-pcd", BackendRole::scan, true, true, ""},
+    {"replay-ply", BackendRole::scan, true, true, ""},
+    {"replay-images", BackendRole::frame, true, true, ""},
+    {"replay-rgbd", BackendRole::rgbd, true, true, ""},
+    {"velodyne-udp", BackendRole::scan, false, false, "the lidar HAL (issue 3)"},
+    {"ouster-udp", BackendRole::scan, false, false, "the lidar HAL (issue 3)"},
+    {"replay-pcap", BackendRole::scan, false, true, "the lidar HAL (issue 3)"},
+    {"aravis", BackendRole::frame, false, false, "the Aravis camera HAL (issue 5)"},
+    {"libcamera", BackendRole::frame, false, false, "the camera HAL (issue 5)"},
+    {"openni2", BackendRole::rgbd, false, false, "an RGB-D HAL (not scheduled)"},
+    {"pose-file", BackendRole::sink, true, true, ""},
+    {"modbus-tcp", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
+    {"modbus-rtu", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
+    {"modbus-client", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
+    {"socketcan", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
+    {"can-udp", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
+    {"mavlink-udp", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
+}};
+
+bool role_matches(BackendRole have, BackendRole want) {
+  return have == want || (want == BackendRole::any_source && have != BackendRole::sink);
+}
+
+core::Error not_built(const BackendInfo& info) {
+  return make_error(Errc::unsupported, "runner", "backend '%.*s' is not built into this binary yet: it comes with %.*s",
+                    static_cast<int>(info.name.size()), info.name.data(), static_cast<int>(info.provider.size()),
+                    info.provider.data());
+}
+}  // namespace
+
+const BackendInfo* find_backend(std::string_view name) noexcept {
+  for (const BackendInfo& b : kBackends) {
+    if (b.name == name) return &b;
+  }
+  return nullptr;
+}
+
+std::string backend_names(BackendRole role) {
+  std::string out;
+  for (const BackendInfo& b : kBackends) {
+    if (role_matches(b.role, role)) out.append(out.empty() ? "" : " ").append(b.name);
+  }
+  return out;
+}
+
+core::Result<std::unique_ptr<hal::ScanSource>> make_scan_source(const SourceSpec& spec, const Capacities& caps) {
+  const BackendInfo* info = find_backend(spec.backend);
+  if (info == nullptr || info->role != BackendRole::scan) {
+    return fail(make_error(Errc::invalid_config, "runner", "source '%s': backend '%s' does not produce scans",
+                           spec.name.c_str(), spec.backend.c_str()));
+  }
+  if (!info->built) return fail(not_built(*info));
+  hal::replay::FileScanSource::Config config;
+  config.path = spec.path;
+  config.format = hal::replay::parse_cloud_format(spec.backend.substr(std::string_view("replay-").size()));
+  config.max_points = caps.max_points;
+  config.max_file_bytes = caps.max_file_bytes;
+  config.buffers = caps.buffers;
+  config.rate_hz = spec.rate_hz;
+  config.loop = spec.loop;
+  return std::make_unique<hal::replay::FileScanSource>(std::move(config));
+}
+
+core::Result<std::unique_ptr<hal::PoseSink>> make_pose_sink(const OutputSpec& spec) {
+  const BackendInfo* info = find_backend(spec.kind);
+  if (info == nullptr || info->role != BackendRole::sink) {
+    return fail(make_error(Errc::invalid_config, "runner", "output '%s' is not a pose sink", spec.kind.c_str()));
+  }
+  if (!info->built) return fail(not_built(*info));
+  hal::replay::PoseFileSink::Config config;
+  config.path = spec.path;
+  config.format = spec.format == "kitti" ? hal::replay::PoseFileSink::Format::kitti : hal::replay::PoseFileSink::Format::csv;
+  return std::make_unique<hal::replay::PoseFileSink>(std::move(config));
+}
+
+}  // namespace edgepose::tools

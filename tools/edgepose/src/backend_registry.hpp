@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: Apache-2.0
+/// The backend names a board file may use, what each is, and whether this binary has it.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "board_file.hpp"
+#include "edgepose/hal/frame_source.hpp"
+#include "edgepose/hal/pose_sink.hpp"
+#include "edgepose/hal/rgbd_source.hpp"
+#include "edgepose/hal/scan_source.hpp"
+
+namespace edgepose::tools {
+
+enum class BackendRole : std::uint8_t { scan, frame, rgbd, sink, any_source };
+
+struct BackendInfo {
+  std::string_view name;
+  BackendRole role;
+  bool built;                 ///< false: a known name whose backend is not in this build yet
+  bool needs_path;            ///< replays or writes a file
+  std::string_view provider;  ///< for "not built" messages: what brings it
+};
+
+/// nullptr for an unknown name.
+const BackendInfo* find_backend(std::string_view name) noexcept;
+/// Space-separated names with that role (any_source: every source role).
+std::string backend_names(BackendRole role);
+
+/// Builds the source a board names, sized by the board's capacities (not yet configured).
+/// Errors: unsupported (known backend not built in this binary), invalid_config (wrong role).
+core::Result<std::unique_ptr<hal::ScanSource>> make_scan_source(const SourceSpec& spec, const Capacities& caps);
+core::Result<std::unique_ptr<hal::PoseSink>> make_pose_sink(const OutputSpec& spec);
+
+}  // namespace edgepose::tools

@@ -1,0 +1,266 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "board_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+
+#include "backend_registry.hpp"
+
+namespace edgepose::tools {
+
+using core::Errc;
+using core::fail;
+using core::make_error;
+
+namespace {
+
+/// Thrown inside the loader only, turned into one Error at its edge.
+struct SchemaError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::string shown(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+/// Reads one YAML mapping, remembering its key path for messages and which keys were used,
+/// so that unknown (misspelt) keys are reported instead of silently ignored.
+class Fields {
+ public:
+  Fields(const YAML::Node& node, std::string where) : node_(node), where_(std::move(where)) {
+    if (!node_.IsMap()) fail_at(where_, "expected a mapping, got " + shown(node_));
+  }
+
+  [[noreturn]] static void fail_at(const std::string& key, const std::string& what) {
+    throw SchemaError(key + ": " + what);
+  }
+
+  std::string key(const std::string& name) const { return where_.empty() ? name : where_ + "." + name; }
+
+  YAML::Node get(const std::string& name, bool required) {
+    used_.insert(name);
+    const YAML::Node n = node_[name];
+    if (!n && required) fail_at(key(name), "missing (required)");
+    return n;
+  }
+
+  std::string string(const std::string& name, bool required, const std::string& fallback = "") {
+    const YAML::Node n = get(name, required);
+    if (!n) return fallback;
+    if (!n.IsScalar()) fail_at(key(name), "expected a string, got " + shown(n));
+    return n.Scalar();
+  }
+
+  std::string one_of(const std::string& name, const std::set<std::string>& allowed, bool required,
+                     const std::string& fallback = "") {
+    const std::string v = string(name, required, fallback);
+    if (!n_present(name) && !required) return fallback;
+    if (!allowed.contains(v)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : "|") + a;
+      fail_at(key(name), "expected one of " + list + ", got '" + v + "'");
+    }
+    return v;
+  }
+
+  double number(const std::string& name, double min, double max, double fallback) {
+    const YAML::Node n = get(name, false);
+    if (!n) return fallback;
+    double v = 0;
+    if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !(v >= min && v <= max)) {
+      fail_at(key(name), "expected a number in [" + format(min) + ", " + format(max) + "], got " + shown(n));
+    }
+    return v;
+  }
+
+  std::size_t count(const std::string& name, std::size_t min, std::size_t max, std::size_t fallback) {
+    const YAML::Node n = get(name, false);
+    if (!n) return fallback;
+    long long v = 0;
+    if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v) || v < static_cast<long long>(min) ||
+        v > static_cast<long long>(max)) {
+      fail_at(key(name), "expected a whole number in [" + std::to_string(min) + ", " + std::to_string(max) +
+                             "], got " + shown(n));
+    }
+    return static_cast<std::size_t>(v);
+  }
+
+  bool boolean(const std::string& name, bool fallback) {
+    const YAML::Node n = get(name, false);
+    if (!n) return fallback;
+    bool v = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) fail_at(key(name), "expected true or false, got " + shown(n));
+    return v;
+  }
+
+  /// Call last: any key not read is a mistake in the file.
+  void reject_unknown() const {
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.Scalar();
+      if (!used_.contains(k)) fail_at(key(k), "unknown field (misspelt?)");
+    }
+  }
+
+ private:
+  bool n_present(const std::string& name) const { return static_cast<bool>(node_[name]); }
+  static std::string format(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+  }
+
+  YAML::Node node_;
+  std::string where_;
+  std::set<std::string> used_;
+};
+
+const std::set<std::string> kBackendLibraries = {"opencv", "aravis", "libcamera", "libmodbus", "socketcan", "openni2"};
+
+BackendMode parse_mode(const YAML::Node& n, const std::string& key) {
+  const std::string v = n.IsScalar() ? n.Scalar() : "";
+  if (v == "on" || v == "true") return BackendMode::on;
+  if (v == "off" || v == "false") return BackendMode::off;
+  if (v == "auto") return BackendMode::automatic;
+  Fields::fail_at(key, "expected on, off or auto, got " + shown(n));
+}
+
+std::string resolve(const std::string& board_file, const std::string& path) {
+  if (path.empty() || std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(board_file).parent_path() / path).lexically_normal().string();
+}
+
+SourceSpec parse_source(const std::string& name, const YAML::Node& node, const std::string& board_file) {
+  Fields f(node, "sources." + name);
+  SourceSpec s;
+  s.name = name;
+  s.backend = f.string("backend", true);
+  if (find_backend(s.backend) == nullptr || find_backend(s.backend)->role == BackendRole::sink) {
+    Fields::fail_at(f.key("backend"), "unknown source backend '" + s.backend + "' (known: " +
+                                          backend_names(BackendRole::any_source) + ")");
+  }
+  s.path = resolve(board_file, f.string("path", false));
+  s.rate_hz = f.number("rate_hz", 0, 10000, 0);
+  s.loop = f.boolean("loop", false);
+  s.address = f.string("address", false);
+  s.port = static_cast<int>(f.count("port", 0, 65535, 0));
+  s.serial = f.string("serial", false);
+  s.interface_name = f.string("interface", false);
+  f.reject_unknown();
+  if (find_backend(s.backend)->needs_path && s.path.empty()) {
+    Fields::fail_at(f.key("path"), "missing (backend " + s.backend + " replays files)");
+  }
+  return s;
+}
+
+OutputSpec parse_output(std::size_t index, const YAML::Node& node) {
+  Fields f(node, "outputs[" + std::to_string(index) + "]");
+  OutputSpec o;
+  o.kind = f.string("kind", true);
+  const BackendInfo* info = find_backend(o.kind);
+  if (info == nullptr || info->role != BackendRole::sink) {
+    Fields::fail_at(f.key("kind"), "unknown output '" + o.kind + "' (known: " + backend_names(BackendRole::sink) + ")");
+  }
+  o.path = f.string("path", false);
+  o.format = f.one_of("format", {"csv", "kitti"}, false, "csv");
+  o.address = f.string("address", false);
+  o.port = static_cast<int>(f.count("port", 0, 65535, 0));
+  o.unit_id = static_cast<int>(f.count("unit_id", 0, 247, 1));
+  o.interface_name = f.string("interface", false);
+  f.reject_unknown();
+  if (info->needs_path && o.path.empty()) Fields::fail_at(f.key("path"), "missing (output " + o.kind + " writes a file)");
+  return o;
+}
+
+Board parse_board(const YAML::Node& root, const std::string& file) {
+  Fields top(root, "");
+  Board b;
+  b.file = file;
+  b.name = top.string("board", true);
+  b.description = top.string("description", false);
+  b.arch = top.one_of("arch", {"x86_64", "aarch64"}, true);
+  b.toolchain = top.string("toolchain", false);
+  if (b.arch == "aarch64" && b.toolchain.empty()) Fields::fail_at("toolchain", "missing (required for arch aarch64)");
+
+  if (const YAML::Node n = top.get("backends", false)) {
+    Fields f(n, "backends");
+    for (const auto& kv : n) {
+      const std::string lib = kv.first.Scalar();
+      if (!kBackendLibraries.contains(lib)) {
+        Fields::fail_at("backends." + lib, "unknown library (known: opencv aravis libcamera libmodbus socketcan openni2)");
+      }
+      b.backends[lib] = parse_mode(kv.second, "backends." + lib);
+      f.get(lib, false);
+    }
+  }
+
+  if (const YAML::Node n = top.get("capacities", false)) {
+    Fields f(n, "capacities");
+    Capacities& c = b.capacities;
+    c.max_points = f.count("max_points", 1, 1u << 24, c.max_points);
+    c.max_file_bytes = f.count("max_file_bytes", 1024, std::size_t{1} << 31, c.max_file_bytes);
+    c.buffers = f.count("buffers", 1, 64, c.buffers);
+    c.max_image_width = f.count("max_image_width", 1, 16384, c.max_image_width);
+    c.max_image_height = f.count("max_image_height", 1, 16384, c.max_image_height);
+    f.reject_unknown();
+  }
+
+  const YAML::Node sources = top.get("sources", true);
+  if (!sources.IsMap() || sources.size() == 0) Fields::fail_at("sources", "expected a mapping of named sources, got " + shown(sources));
+  for (const auto& kv : sources) b.sources.push_back(parse_source(kv.first.Scalar(), kv.second, file));
+
+  {
+    Fields f(top.get("estimator", true), "estimator");
+    b.estimator.kind = f.one_of("kind", {"scan-centroid"}, true);
+    b.estimator.input = f.string("input", true);
+    b.estimator.min_points = f.count("min_points", 1, 1u << 24, b.estimator.min_points);
+    f.reject_unknown();
+    bool found = false;
+    for (const auto& s : b.sources) found = found || s.name == b.estimator.input;
+    if (!found) Fields::fail_at("estimator.input", "no source named '" + b.estimator.input + "'");
+  }
+
+  const YAML::Node outputs = top.get("outputs", true);
+  if (!outputs.IsSequence() || outputs.size() == 0) Fields::fail_at("outputs", "expected a non-empty list, got " + shown(outputs));
+  for (std::size_t i = 0; i < outputs.size(); ++i) b.outputs.push_back(parse_output(i, outputs[i]));
+
+  if (const YAML::Node n = top.get("runner", false)) {
+    Fields f(n, "runner");
+    b.runner.status_period_ms = static_cast<int>(f.count("status_period_ms", 10, 60000, 1000));
+    b.runner.acquire_timeout_ms = static_cast<int>(f.count("acquire_timeout_ms", 1, 60000, 500));
+    b.runner.max_frames = f.count("max_frames", 0, std::size_t{1} << 40, 0);
+    f.reject_unknown();
+  }
+  top.reject_unknown();
+  return b;
+}
+
+}  // namespace
+
+core::Result<Board> load_board(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return fail(make_error(Errc::not_found, "board", "%s: no such board file", path.c_str()));
+  }
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    return fail(make_error(Errc::corrupt_data, "board", "%s: line %d: not valid YAML: %s", path.c_str(), e.mark.line + 1,
+                           e.msg.c_str()));
+  }
+  try {
+    return parse_board(root, path);
+  } catch (const SchemaError& e) {
+    return fail(make_error(Errc::invalid_config, "board", "%s: %s", path.c_str(), e.what()));
+  } catch (const YAML::Exception& e) {
+    return fail(make_error(Errc::invalid_config, "board", "%s: line %d: %s", path.c_str(), e.mark.line + 1, e.msg.c_str()));
+  }
+}
+
+}  // namespace edgepose::tools

@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "commands.hpp"
+
+#include <array>
+
+namespace edgepose::tools {
+
+int cmd_run(int argc, char** argv);
+int cmd_version(int argc, char** argv);
+int cmd_board(int argc, char** argv);
+int cmd_cloud_info(int argc, char** argv);
+
+std::span<const Command> commands() {
+  static constexpr std::array<Command, 4> kCommands = {{
+      {"run", "run a board's pipeline: source -> estimator -> outputs", cmd_run},
+      {"board", "validate a board file and list what it declares", cmd_board},
+      {"cloud-info", "read a KITTI/PCD/PLY file and summarise it", cmd_cloud_info},
+      {"version", "print version, architecture and built-in backends", cmd_version},
+  }};
+  return kCommands;
+}
+
+}  // namespace edgepose::tools
