@@ -17,8 +17,18 @@ include_guard(GLOBAL)
 
 function(edgepose_find_yaml_cpp)
   cmake_parse_arguments(PARSE_ARGV 0 _ep "REQUIRED" "" "")
-  set(arch_ok TRUE)
-  if(NOT EDGEPOSE_YAML_CPP_FORCE_FALLBACK)
+  set(use_config TRUE)
+  if(EDGEPOSE_YAML_CPP_FORCE_FALLBACK)
+    set(use_config FALSE)
+  elseif(CMAKE_CROSSCOMPILING AND yaml-cpp_DIR AND
+         NOT (yaml-cpp_DIR MATCHES "/${CMAKE_LIBRARY_ARCHITECTURE}/" OR
+              (CMAKE_SYSROOT AND yaml-cpp_DIR MATCHES "^${CMAKE_SYSROOT}/")))
+    message(STATUS "edgepose: ignoring yaml-cpp_DIR=${yaml-cpp_DIR} (not a "
+                   "${CMAKE_LIBRARY_ARCHITECTURE} directory)")
+    set(use_config FALSE)
+  endif()
+  set(yaml-cpp_FOUND FALSE)
+  if(use_config)
     find_package(yaml-cpp CONFIG QUIET)
   endif()
   if(yaml-cpp_FOUND AND CMAKE_CROSSCOMPILING)

@@ -22,6 +22,13 @@ function(edgepose_test name)
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 
+# Fixtures shared by the suites: scratch folders and writers for the replay formats.
+add_library(edgepose_test_support STATIC support/test_files.cpp)
+target_include_directories(edgepose_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(edgepose_test_support PUBLIC edgepose::hal_replay)
+target_compile_definitions(edgepose_test_support PRIVATE EDGEPOSE_SHARED_DATA_DIR="${EDGEPOSE_SHARED_DATA_DIR}")
+edgepose_target_defaults(edgepose_test_support)
+
 add_subdirectory(unit)
 add_subdirectory(contract)
 add_subdirectory(alloc)

@@ -78,7 +78,11 @@ Parsed parse(CloudFormat format, const std::string& file, std::size_t capacity =
              std::size_t scratch_bytes = 1 << 16, const char* path = "mem/scan") {
   Parsed parsed{CloudParseResult{}, std::vector<Point>(capacity)};
   std::vector<std::byte> scratch(scratch_bytes);
-  parsed.result = parse_point_cloud(format, bytes_of(file), parsed.points, scratch, path);
+  // An exact-size copy: a std::string's terminating NUL would hide a one-byte over-read from
+  // the sanitizers.
+  const std::span<const std::byte> view = bytes_of(file);
+  const std::vector<std::byte> exact(view.begin(), view.end());
+  parsed.result = parse_point_cloud(format, exact, parsed.points, scratch, path);
   if (parsed.result) parsed.points.resize(parsed.result->points_stored);
   return parsed;
 }
@@ -123,16 +127,18 @@ void put_pcd_value(std::string& out, const PcdField& f, double v) {
 
 std::string pcd_header(const std::vector<PcdField>& fields, std::size_t width, std::size_t height,
                        const char* data) {
+  // Appends piece by piece: GCC 12 warns falsely (-Wrestrict) on chained string operator+.
   std::string h = "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS";
-  for (const auto& f : fields) h += " " + f.name;
+  for (const auto& f : fields) h.append(" ").append(f.name);
   h += "\nSIZE";
-  for (const auto& f : fields) h += " " + std::to_string(f.size);
+  for (const auto& f : fields) h.append(" ").append(std::to_string(f.size));
   h += "\nTYPE";
-  for (const auto& f : fields) h += std::string(" ") + f.type;
+  for (const auto& f : fields) h.append(" ").push_back(f.type);
   h += "\nCOUNT";
-  for (const auto& f : fields) h += " " + std::to_string(f.count);
-  h += "\nWIDTH " + std::to_string(width) + "\nHEIGHT " + std::to_string(height) +
-       "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(width * height) + "\nDATA " + data + "\n";
+  for (const auto& f : fields) h.append(" ").append(std::to_string(f.count));
+  h.append("\nWIDTH ").append(std::to_string(width)).append("\nHEIGHT ").append(std::to_string(height));
+  h.append("\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS ").append(std::to_string(width * height));
+  h.append("\nDATA ").append(data).append("\n");
   return h;
 }
 
@@ -333,6 +339,16 @@ TEST(PcdGenerated, OrganisedCloudSkipsNanPoints) {
   }
 }
 
+TEST(PcdGenerated, InfiniteAndOutOfFloatRangeCoordinatesAreInvalid) {
+  const std::vector<PcdField> fields{{"x", 'F', 8, 1}, {"y", 'F', 8, 1}, {"z", 'F', 8, 1}, {"intensity", 'F', 8, 1}};
+  const Parsed p = parse(CloudFormat::pcd, make_pcd(fields, {{1e300, 0, 0, 0}, {0, -INFINITY, 0, 0}, {1, 2, 3, 1e300}},
+                                                    PcdData::binary));
+  ASSERT_TRUE(p.result) << p.result.error().message();
+  EXPECT_EQ(p.result->points_invalid, 2U);
+  ASSERT_EQ(p.points.size(), 1U);
+  EXPECT_EQ(p.points[0].intensity, std::numeric_limits<float>::max());  // clamped, not undefined
+}
+
 TEST(PcdGenerated, OverflowStoresWhatFitsAndCountsTheRest) {
   for (const PcdData kind : {PcdData::ascii, PcdData::binary, PcdData::binary_compressed}) {
     const Parsed p = parse(CloudFormat::pcd, make_pcd(kXyzi, sample_rows(5), kind), 2);
@@ -388,7 +404,8 @@ std::string repeated_column(float value, std::size_t points) {
 TEST(PcdCompressed, BackReferencesShortAndLong) {
   for (const std::size_t points : {std::size_t{3}, std::size_t{10}, std::size_t{60}}) {
     SCOPED_TRACE(points);
-    const std::string lzf = repeated_column(1.0f, points) + repeated_column(-2.0f, points) + repeated_column(3.5f, points);
+    const std::string lzf =
+        repeated_column(1.0f, points) + repeated_column(-2.0f, points) + repeated_column(3.5f, points);
     const Parsed p = parse(CloudFormat::pcd, compressed_xyz(points, lzf, points * 12));
     ASSERT_TRUE(p.result) << p.result.error().message();
     ASSERT_EQ(p.points.size(), points);

@@ -20,14 +20,15 @@ command -v mmdebstrap >/dev/null ||
   apt-get install -y -q --no-install-recommends --no-remove -o DPkg::Lock::Timeout=1200 mmdebstrap
 rm -rf "$DIR"
 mkdir -p "$(dirname "$DIR")"
-# update-alternatives does not run in the extract variant: recreate the BLAS/LAPACK links
-# that libopencv_core.so needs at link and run time.
 mmdebstrap --variant=extract --arch=arm64 --include="$PKGS" \
   --aptopt='Acquire::Languages "none"' \
   --dpkgopt='path-exclude=/usr/share/{doc,man,locale}/*' \
-  --customize-hook='cd "$1/usr/lib/aarch64-linux-gnu" && ln -sfn blas/libblas.so.3 libblas.so.3 && ln -sfn lapack/liblapack.so.3 liblapack.so.3' \
   bookworm "$DIR" \
   "deb $MIRROR bookworm main" "deb $MIRROR bookworm-updates main" \
   "deb ${MIRROR%/debian}/debian-security bookworm-security main"
+# Maintainer scripts (update-alternatives) do not run in the extract variant, and mmdebstrap
+# skips customize hooks there: recreate the BLAS/LAPACK links libopencv_core.so needs.
+( cd "$DIR/usr/lib/aarch64-linux-gnu" &&
+  ln -sfn blas/libblas.so.3 libblas.so.3 && ln -sfn lapack/liblapack.so.3 liblapack.so.3 )
 echo "$PKGS" > "$DIR/.edgepose-sysroot"
 echo "[make_sysroot] ready: EDGEPOSE_SYSROOT=$DIR"

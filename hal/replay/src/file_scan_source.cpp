@@ -53,17 +53,21 @@ core::Status FileScanSource::on_start() {
 }
 
 core::Result<Scan> FileScanSource::on_acquire(std::int64_t timeout_ns) noexcept {
-  EDGEPOSE_TRY(pacer_.wait(timeout_ns).map_error([this](const core::Error& e) {
-    ++stats_.timeouts;
-    return e;
-  }));
-  const char* path = files_.next();
-  if (path == nullptr) return fail(make_error(Errc::end_of_stream, "replay", "%s: all files played", config_.path.c_str()));
-
+  // Take the buffer first: when every buffer is lent, nothing is consumed and nothing is lost.
   auto id = pool_.acquire();
   if (!id) {
     ++stats_.busy;
     return fail(id.error());
+  }
+  if (auto waited = pacer_.wait(timeout_ns); !waited) {
+    (void)pool_.release(*id);
+    ++stats_.timeouts;
+    return fail(waited.error());
+  }
+  const char* path = files_.next();
+  if (path == nullptr) {
+    (void)pool_.release(*id);
+    return fail(make_error(Errc::end_of_stream, "replay", "%s: all files played", config_.path.c_str()));
   }
   auto reject = [&](const core::Error& e) {
     (void)pool_.release(*id);

@@ -205,8 +205,9 @@ core::Status find_vertex(Header& header, const char* path) noexcept {
 }
 
 tl::unexpected<core::Error> ends_in(const char* path, const Element& element, std::uint64_t record) noexcept {
-  return core::fail(core::make_error(core::Errc::truncated, kWhere, "%s: data ends in element '%.*s' record %llu of %llu",
-                                     path, quote_len(element.name), element.name.data(),
+  return core::fail(core::make_error(core::Errc::truncated, kWhere,
+                                     "%s: data ends in element '%.*s' record %llu of %llu", path,
+                                     quote_len(element.name), element.name.data(),
                                      static_cast<unsigned long long>(record),
                                      static_cast<unsigned long long>(element.count)));
 }

@@ -2,10 +2,12 @@
 /// Point-cloud format names and dispatch, plus the helpers every format parser shares.
 #include "edgepose/hal/replay/point_cloud_file.hpp"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <utility>
 
 #include "cloud_formats.hpp"
@@ -121,12 +123,23 @@ std::uint8_t fields_from_roles(const std::array<bool, kRoleCount>& present) noex
   return fields;
 }
 
+namespace {
+constexpr double kFloatMax = std::numeric_limits<float>::max();
+
+bool fits_float(double v) noexcept { return std::fabs(v) <= kFloatMax; }  // false for NaN too
+
+/// double -> float without the undefined behaviour of converting a value beyond float's range.
+float clamp_to_float(double v) noexcept {
+  if (std::isnan(v)) return std::numeric_limits<float>::quiet_NaN();
+  return static_cast<float>(std::clamp(v, -kFloatMax, kFloatMax));
+}
+}  // namespace
+
 void PointSink::add(const RoleValues& values) noexcept {
-  core::Point p;
-  p.x_m = static_cast<float>(values[static_cast<std::size_t>(Role::x)]);
-  p.y_m = static_cast<float>(values[static_cast<std::size_t>(Role::y)]);
-  p.z_m = static_cast<float>(values[static_cast<std::size_t>(Role::z)]);
-  if (!std::isfinite(p.x_m) || !std::isfinite(p.y_m) || !std::isfinite(p.z_m)) {
+  const double x = values[static_cast<std::size_t>(Role::x)];
+  const double y = values[static_cast<std::size_t>(Role::y)];
+  const double z = values[static_cast<std::size_t>(Role::z)];
+  if (!fits_float(x) || !fits_float(y) || !fits_float(z)) {
     ++result_.points_invalid;
     return;
   }
@@ -134,8 +147,12 @@ void PointSink::add(const RoleValues& values) noexcept {
     ++result_.points_dropped;
     return;
   }
-  p.intensity = static_cast<float>(values[static_cast<std::size_t>(Role::intensity)]);
-  p.t_rel_s = static_cast<float>(values[static_cast<std::size_t>(Role::time)]);
+  core::Point p;
+  p.x_m = static_cast<float>(x);
+  p.y_m = static_cast<float>(y);
+  p.z_m = static_cast<float>(z);
+  p.intensity = clamp_to_float(values[static_cast<std::size_t>(Role::intensity)]);
+  p.t_rel_s = clamp_to_float(values[static_cast<std::size_t>(Role::time)]);
   const double ring = values[static_cast<std::size_t>(Role::ring)];
   constexpr double kMaxRing = 65535.0;
   // A NaN ring fails both comparisons and becomes 0, "unknown".

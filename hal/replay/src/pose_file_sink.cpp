@@ -2,6 +2,7 @@
 #include "edgepose/hal/replay/pose_file_sink.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cerrno>
 
 namespace edgepose::hal::replay {
@@ -51,16 +52,26 @@ core::Status PoseFileSink::on_publish(const core::PoseMsg& pose) noexcept {
     written = std::fprintf(file_, "%.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.9g\n", T(0, 0), T(0, 1),
                            T(0, 2), T(0, 3), T(1, 0), T(1, 1), T(1, 2), T(1, 3), T(2, 0), T(2, 1), T(2, 2), T(2, 3));
   } else {
+    // Several short snprintf calls into a stack line: glibc's printf allocates a scratch
+    // buffer for formats with many conversions (tests/alloc caught it).
     const Eigen::Quaterniond q(pose.T_parent_child.rotation());
     const auto& c = pose.covariance;
     const std::string_view parent = pose.parent.view();
     const std::string_view child = pose.child.view();
-    written = std::fprintf(file_, "%llu,%lld,%lld,%s,%.4f,%.*s,%.*s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%u\n",
-                           static_cast<unsigned long long>(pose.sequence), static_cast<long long>(pose.t_capture_ns),
-                           static_cast<long long>(pose.latency_ns), core::to_string(pose.status).data(),
-                           static_cast<double>(pose.quality), static_cast<int>(parent.size()), parent.data(),
-                           static_cast<int>(child.size()), child.data(), T(0, 3), T(1, 3), T(2, 3), q.w(), q.x(), q.y(),
-                           q.z(), c(0, 0), c(1, 1), c(2, 2), c(3, 3), c(4, 4), c(5, 5), unsigned{pose.degenerate_axes});
+    char line[512];
+    std::size_t used = 0;
+    auto append = [&](int n) { used = n < 0 ? sizeof line : std::min(sizeof line, used + static_cast<std::size_t>(n)); };
+    append(std::snprintf(line, sizeof line, "%llu,%lld,%lld,%s,%.4f,", static_cast<unsigned long long>(pose.sequence),
+                         static_cast<long long>(pose.t_capture_ns), static_cast<long long>(pose.latency_ns),
+                         core::to_string(pose.status).data(), static_cast<double>(pose.quality)));
+    append(std::snprintf(line + used, sizeof line - used, "%.*s,%.*s,", static_cast<int>(parent.size()), parent.data(),
+                         static_cast<int>(child.size()), child.data()));
+    append(std::snprintf(line + used, sizeof line - used, "%.9g,%.9g,%.9g,", T(0, 3), T(1, 3), T(2, 3)));
+    append(std::snprintf(line + used, sizeof line - used, "%.9g,%.9g,%.9g,%.9g,", q.w(), q.x(), q.y(), q.z()));
+    append(std::snprintf(line + used, sizeof line - used, "%.6g,%.6g,%.6g,", c(0, 0), c(1, 1), c(2, 2)));
+    append(std::snprintf(line + used, sizeof line - used, "%.6g,%.6g,%.6g,%u\n", c(3, 3), c(4, 4), c(5, 5),
+                         unsigned{pose.degenerate_axes}));
+    written = std::fputs(line, file_);
   }
   if (written < 0 || (config_.flush_each && std::fflush(file_) != 0)) {
     ++stats_.failed;

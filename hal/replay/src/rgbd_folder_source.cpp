@@ -63,19 +63,22 @@ core::Status RgbdFolderSource::on_start() {
 }
 
 core::Result<RgbdFrame> RgbdFolderSource::on_acquire(std::int64_t timeout_ns) noexcept {
+  // Take the buffer first: when every buffer is lent, nothing is consumed and nothing is lost.
+  auto id = pool_.acquire();
+  if (!id) {
+    ++stats_.busy;
+    return fail(id.error());
+  }
   if (auto waited = pacer_.wait(timeout_ns); !waited) {
+    (void)pool_.release(*id);
     ++stats_.timeouts;
     return fail(waited.error());
   }
   const char* color_path = color_files_.next();
   const char* depth_path = depth_files_.next();
   if (color_path == nullptr || depth_path == nullptr) {
+    (void)pool_.release(*id);
     return fail(make_error(Errc::end_of_stream, "replay", "%s: all pairs played", config_.path.c_str()));
-  }
-  auto id = pool_.acquire();
-  if (!id) {
-    ++stats_.busy;
-    return fail(id.error());
   }
   auto reject = [&](const core::Error& e) {
     (void)pool_.release(*id);

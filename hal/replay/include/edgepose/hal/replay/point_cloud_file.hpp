@@ -33,12 +33,15 @@ struct CloudParseResult {
 /// Parses one file's bytes into `out`. `scratch` holds decompressed data for PCD
 /// binary_compressed (needs points * bytes-per-point); may be empty for other formats.
 /// `path` is only used to prefix error details ("scan.pcd: ...").
-/// Field mapping: x y z -> x_m y_m z_m; intensity | reflectance | i -> intensity;
+/// Field mapping: x y z -> x_m y_m z_m; intensity | reflectance | i | scalar_intensity -> intensity;
 /// ring -> ring; t | time | timestamp | offset_time -> t_rel_s (seconds; "t" in ns
 /// when its type is an unsigned integer, as Ouster's PCDs write it).
 /// Errors: corrupt_data (bad magic, malformed header, missing x/y/z, unsupported field type
 /// or ASCII value that is not a number), truncated (data ends before the header's count),
-/// unsupported (e.g. PCD DATA type unknown), overflow (scratch too small).
+/// unsupported (e.g. PCD DATA type unknown, PLY version other than 1.0), overflow (scratch too
+/// small), invalid_argument (`format` is not a CloudFormat value). Too small an `out` is not an
+/// error: the excess is counted in points_dropped. PLY: only the vertex element is read; the
+/// elements before it (list properties included) are walked past, those after it are ignored.
 core::Result<CloudParseResult> parse_point_cloud(CloudFormat format, std::span<const std::byte> bytes,
                                                  std::span<core::Point> out, std::span<std::byte> scratch,
                                                  const char* path) noexcept;
