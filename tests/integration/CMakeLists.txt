@@ -1,1 +1,10 @@
 # SPDX-License-Identifier: Apache-2.0
+# End-to-end tests of the edgepose binary (ctest -L integration). Under cross-compilation the
+# CLI is started through the same emulator as the tests.
+set(cli_emulator "")
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  list(GET CMAKE_CROSSCOMPILING_EMULATOR 0 cli_emulator)
+endif()
+edgepose_test(integration_cli LABEL integration SOURCES cli_test.cpp cli_process.cpp DEPS edgepose_test_support)
+target_compile_definitions(integration_cli PRIVATE EDGEPOSE_CLI_EMULATOR="${cli_emulator}")
+add_dependencies(integration_cli edgepose)

@@ -52,7 +52,7 @@ GEN=()
 command -v ninja >/dev/null && GEN=(-G Ninja)
 use_preset=0
 if [[ "$PRESET" != none && -f CMakePresets.json ]] &&
-   cmake --list-presets=configure 2>/dev/null | grep -q "\"$PRESET\""; then
+   cmake --list-presets=configure 2>/dev/null | grep -q "^ *\"$PRESET\""; then
   use_preset=1
 fi
 if [[ $use_preset -eq 1 ]]; then

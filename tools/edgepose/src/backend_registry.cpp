@@ -2,6 +2,7 @@
 #include "backend_registry.hpp"
 
 #include <array>
+#include <filesystem>
 
 #include "edgepose/hal/replay/file_scan_source.hpp"
 #include "edgepose/hal/replay/pose_file_sink.hpp"
@@ -86,6 +87,10 @@ core::Result<std::unique_ptr<hal::PoseSink>> make_pose_sink(const OutputSpec& sp
     return fail(make_error(Errc::invalid_config, "runner", "output '%s' is not a pose sink", spec.kind.c_str()));
   }
   if (!info->built) return fail(not_built(*info));
+  // An output folder is created here, at configure time, so a fresh checkout runs as is.
+  const std::filesystem::path parent = std::filesystem::path(spec.path).parent_path();
+  std::error_code ec;
+  if (!parent.empty()) std::filesystem::create_directories(parent, ec);
   hal::replay::PoseFileSink::Config config;
   config.path = spec.path;
   config.format = spec.format == "kitti" ? hal::replay::PoseFileSink::Format::kitti : hal::replay::PoseFileSink::Format::csv;

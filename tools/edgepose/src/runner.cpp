@@ -53,6 +53,8 @@ void Runner::publish(const core::PoseMsg& pose, RunSummary& summary) noexcept {
 
 core::PoseMsg Runner::status_only(core::PoseStatus status) noexcept {
   core::PoseMsg pose;
+  pose.parent = last_frames_.parent;  // same frames as the poses it stands in for
+  pose.child = last_frames_.child;
   pose.status = status;
   pose.sequence = sequence_++;
   pose.t_capture_ns = core::monotonic_now_ns();
@@ -96,6 +98,7 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
     if (scan) {
       const auto result = estimator_.update(scan->view);
       last = est::ScanCentroid::to_pose(result, scan->view.meta, sequence_++);
+      last_frames_ = last;
       (void)source_->release(*scan);
       last.latency_ns = core::monotonic_now_ns() - last.t_capture_ns;
       publish(last, summary);

@@ -45,6 +45,7 @@ class Runner {
   est::ScanCentroid estimator_;
   std::vector<std::unique_ptr<hal::PoseSink>> sinks_;
   std::uint64_t sequence_ = 0;
+  core::PoseMsg last_frames_ = est::ScanCentroid::to_pose({}, {}, 0);  // frame names for status-only messages
 };
 
 }  // namespace edgepose::tools

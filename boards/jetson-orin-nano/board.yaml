@@ -1,0 +1,41 @@
+# Jetson Orin Nano (8 GB) in a robot cell: a Basler GigE camera and a VLP-16 in, Modbus TCP and
+# CAN out. Cross-built with toolchains/aarch64-linux-gnu.cmake (preset jetson-orin).
+board: jetson-orin-nano
+description: Orin Nano carrier with GigE (eth1), lidar port (eth2) and can0; 6 Cortex-A78AE cores
+arch: aarch64
+toolchain: aarch64-linux-gnu
+backends:
+  opencv: on
+  aravis: on
+  libcamera: off
+  libmodbus: on
+  socketcan: on
+  openni2: off
+capacities:
+  max_points: 65536        # VLP-16: 28.8k points per 10 Hz sweep, with margin for HDL-32E
+  max_file_bytes: 8388608
+  buffers: 6
+  max_image_width: 3840    # Basler acA3800-10gc
+  max_image_height: 2748
+sources:
+  lidar:
+    backend: velodyne-udp
+    address: 192.168.2.10   # bind address on eth2
+    port: 2368
+  camera:
+    backend: aravis
+    serial: "40012345"
+    interface: eth1
+estimator:
+  kind: scan-centroid
+  input: lidar
+outputs:
+  - kind: modbus-tcp
+    address: 192.168.1.20
+    port: 502
+    unit_id: 1
+  - kind: socketcan
+    interface: can0
+runner:
+  status_period_ms: 1000
+  acquire_timeout_ms: 200
