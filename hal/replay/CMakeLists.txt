@@ -10,7 +10,7 @@ endif()
 edgepose_library(hal_replay
   SOURCES src/file_bytes.cpp src/point_cloud_file.cpp src/pcd_format.cpp src/ply_format.cpp
           src/kitti_format.cpp src/lzf.cpp src/text_scanner.cpp src/pnm_image.cpp ${image_codec}
-          src/file_sequence.cpp src/file_scan_source.cpp src/image_folder_frame_source.cpp
+          src/file_sequence.cpp src/replay_sample.cpp src/file_scan_source.cpp src/image_folder_frame_source.cpp
           src/rgbd_folder_source.cpp src/pose_file_sink.cpp src/candump_can_bus.cpp
   PUBLIC_DEPS edgepose::hal)
 if(EDGEPOSE_HAVE_OPENCV)

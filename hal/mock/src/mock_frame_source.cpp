@@ -46,23 +46,15 @@ core::Status MockFrameSource::on_start() {
 }
 
 core::Result<Frame> MockFrameSource::on_acquire(std::int64_t /*timeout_ns*/) noexcept {
-  auto id = pool_.acquire();
-  if (!id) {
-    ++stats_.busy;
-    return fail(id.error());
-  }
-  auto sample = config_.script.play(stats_, "mock_frame");
-  if (!sample) {
-    (void)pool_.release(*id);
-    return fail(sample.error());
-  }
-  const MockImage& im = config_.images[*sample];
-  std::byte* dst = pool_.buffer(*id).data();
+  auto turn = config_.script.begin(pool_, stats_, "mock_frame");
+  if (!turn) return fail(turn.error());
+  const MockImage& im = config_.images[turn->sample];
+  std::byte* dst = pool_.buffer(turn->buffer_id).data();
   std::memcpy(dst, im.pixels.data(), im.pixels.size());
   config_.script.delivered(stats_);
 
   Frame frame;
-  frame.buffer_id = *id;
+  frame.buffer_id = turn->buffer_id;
   frame.image = {dst, im.width, im.height, static_cast<std::uint32_t>(im.width * core::bytes_per_pixel(im.format)),
                  im.format, {}};
   frame.image.meta.sequence = sequence_++;

@@ -41,18 +41,10 @@ core::Status MockRgbdSource::on_start() {
 }
 
 core::Result<RgbdFrame> MockRgbdSource::on_acquire(std::int64_t /*timeout_ns*/) noexcept {
-  auto id = pool_.acquire();
-  if (!id) {
-    ++stats_.busy;
-    return fail(id.error());
-  }
-  auto sample = config_.script.play(stats_, "mock_rgbd");
-  if (!sample) {
-    (void)pool_.release(*id);
-    return fail(sample.error());
-  }
-  const MockRgbdPair& pair = config_.pairs[*sample];
-  std::byte* color = pool_.buffer(*id).data();
+  auto turn = config_.script.begin(pool_, stats_, "mock_rgbd");
+  if (!turn) return fail(turn.error());
+  const MockRgbdPair& pair = config_.pairs[turn->sample];
+  std::byte* color = pool_.buffer(turn->buffer_id).data();
   std::byte* depth = color + color_bytes_ + color_bytes_ % 2;
   std::memcpy(color, pair.color.pixels.data(), color_bytes_);
   std::memcpy(depth, pair.depth.data(), pair.depth.size() * 2);
@@ -64,7 +56,7 @@ core::Result<RgbdFrame> MockRgbdSource::on_acquire(std::int64_t /*timeout_ns*/) 
   meta.sequence = sequence_++;
   meta.stamp.t_sample_ns = meta.stamp.t_host_ns = core::monotonic_now_ns();
   RgbdFrame frame;
-  frame.buffer_id = *id;
+  frame.buffer_id = turn->buffer_id;
   frame.color = {color, w, h, w * 3, core::PixelFormat::rgb8, meta};
   frame.depth = {reinterpret_cast<const std::uint16_t*>(depth), w, h, w * 2, 0.001f, meta};
   frame.intrinsics = config_.intrinsics;

@@ -28,25 +28,17 @@ core::Status MockScanSource::on_start() {
 }
 
 core::Result<Scan> MockScanSource::on_acquire(std::int64_t /*timeout_ns*/) noexcept {
-  auto id = pool_.acquire();
-  if (!id) {
-    ++stats_.busy;
-    return fail(id.error());
-  }
-  auto sample = config_.script.play(stats_, "mock_scan");
-  if (!sample) {
-    (void)pool_.release(*id);
-    return fail(sample.error());
-  }
-  const auto& sweep = config_.sweeps[*sample];
-  auto* points = reinterpret_cast<Point*>(pool_.buffer(*id).data());
+  auto turn = config_.script.begin(pool_, stats_, "mock_scan");
+  if (!turn) return fail(turn.error());
+  const auto& sweep = config_.sweeps[turn->sample];
+  auto* points = reinterpret_cast<Point*>(pool_.buffer(turn->buffer_id).data());
   const std::size_t n = std::min(sweep.size(), capacity_);
   std::copy_n(sweep.begin(), n, points);
   stats_.points_dropped += sweep.size() - n;
   config_.script.delivered(stats_);
 
   Scan scan;
-  scan.buffer_id = *id;
+  scan.buffer_id = turn->buffer_id;
   scan.view.points = {points, n};
   scan.view.fields = config_.fields;
   scan.view.meta.sequence = sequence_++;

@@ -37,6 +37,20 @@ core::Result<std::size_t> MockScript::play(SourceStats& stats, const char* where
   return fail(make_error(Errc::invalid_state, where, "unknown step"));
 }
 
+core::Result<MockScript::Turn> MockScript::begin(core::BufferPool& pool, SourceStats& stats, const char* where) noexcept {
+  auto id = pool.acquire();
+  if (!id) {
+    ++stats.busy;
+    return fail(id.error());
+  }
+  auto sample = play(stats, where);
+  if (!sample) {
+    (void)pool.release(*id);
+    return fail(sample.error());
+  }
+  return Turn{*id, *sample};
+}
+
 void MockScript::delivered(SourceStats& stats) noexcept {
   ++stats.delivered;
   if (disconnected_) {

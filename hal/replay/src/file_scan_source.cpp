@@ -4,6 +4,7 @@
 #include <array>
 
 #include "edgepose/hal/replay/file_bytes.hpp"
+#include "replay_sample.hpp"
 
 namespace edgepose::hal::replay {
 
@@ -53,41 +54,22 @@ core::Status FileScanSource::on_start() {
 }
 
 core::Result<Scan> FileScanSource::on_acquire(std::int64_t timeout_ns) noexcept {
-  // Take the buffer first: when every buffer is lent, nothing is consumed and nothing is lost.
-  auto id = pool_.acquire();
-  if (!id) {
-    ++stats_.busy;
-    return fail(id.error());
-  }
-  if (auto waited = pacer_.wait(timeout_ns); !waited) {
-    (void)pool_.release(*id);
-    ++stats_.timeouts;
-    return fail(waited.error());
-  }
+  auto sample = ReplaySample::begin(pool_, pacer_, stats_, timeout_ns);
+  if (!sample) return fail(sample.error());
   const char* path = files_.next();
-  if (path == nullptr) {
-    (void)pool_.release(*id);
-    return fail(make_error(Errc::end_of_stream, "replay", "%s: all files played", config_.path.c_str()));
-  }
-  auto reject = [&](const core::Error& e) {
-    (void)pool_.release(*id);
-    ++stats_.corrupt;
-    last_error_ = e;
-    return fail(e);
-  };
+  if (path == nullptr) return fail(make_error(Errc::end_of_stream, "replay", "%s: all files played", config_.path.c_str()));
   auto bytes = read_file_into(path, {file_bytes_.get(), config_.max_file_bytes});
-  if (!bytes) return reject(bytes.error());
+  if (!bytes) return sample->reject(bytes.error(), last_error_);
   const auto format = config_.format ? config_.format : cloud_format_from_path(path);
-  if (!format) return reject(make_error(Errc::unsupported, "replay", "%s: unknown point-cloud extension", path));
-  auto* points = reinterpret_cast<Point*>(pool_.buffer(*id).data());
+  if (!format) return sample->reject(make_error(Errc::unsupported, "replay", "%s: unknown point-cloud extension", path), last_error_);
+  auto* points = reinterpret_cast<Point*>(sample->buffer().data());
   auto parsed = parse_point_cloud(*format, {file_bytes_.get(), *bytes}, {points, config_.max_points},
                                   {scratch_.get(), scratch_bytes_}, path);
-  if (!parsed) return reject(parsed.error());
+  if (!parsed) return sample->reject(parsed.error(), last_error_);
   stats_.points_dropped += parsed->points_dropped;
-  ++stats_.delivered;
 
   Scan scan;
-  scan.buffer_id = *id;
+  scan.buffer_id = sample->keep();
   scan.view.points = {points, parsed->points_stored};
   scan.view.fields = parsed->fields;
   scan.view.meta.sequence = sequence_++;

@@ -5,6 +5,7 @@
 
 #include "edgepose/hal/replay/file_bytes.hpp"
 #include "edgepose/hal/replay/image_file.hpp"
+#include "replay_sample.hpp"
 
 namespace edgepose::hal::replay {
 
@@ -38,37 +39,18 @@ core::Status ImageFolderFrameSource::on_start() {
 }
 
 core::Result<Frame> ImageFolderFrameSource::on_acquire(std::int64_t timeout_ns) noexcept {
-  // Take the buffer first: when every buffer is lent, nothing is consumed and nothing is lost.
-  auto id = pool_.acquire();
-  if (!id) {
-    ++stats_.busy;
-    return fail(id.error());
-  }
-  if (auto waited = pacer_.wait(timeout_ns); !waited) {
-    (void)pool_.release(*id);
-    ++stats_.timeouts;
-    return fail(waited.error());
-  }
+  auto sample = ReplaySample::begin(pool_, pacer_, stats_, timeout_ns);
+  if (!sample) return fail(sample.error());
   const char* path = files_.next();
-  if (path == nullptr) {
-    (void)pool_.release(*id);
-    return fail(make_error(Errc::end_of_stream, "replay", "%s: all images played", config_.path.c_str()));
-  }
-  auto reject = [&](const core::Error& e) {
-    (void)pool_.release(*id);
-    ++stats_.corrupt;
-    last_error_ = e;
-    return fail(e);
-  };
+  if (path == nullptr) return fail(make_error(Errc::end_of_stream, "replay", "%s: all images played", config_.path.c_str()));
   auto bytes = read_file_into(path, {file_bytes_.get(), config_.max_file_bytes});
-  if (!bytes) return reject(bytes.error());
-  std::span<std::byte> buffer = pool_.buffer(*id);
+  if (!bytes) return sample->reject(bytes.error(), last_error_);
+  std::span<std::byte> buffer = sample->buffer();
   auto info = decode_image({file_bytes_.get(), *bytes}, buffer, path);
-  if (!info) return reject(info.error());
-  ++stats_.delivered;
+  if (!info) return sample->reject(info.error(), last_error_);
 
   Frame frame;
-  frame.buffer_id = *id;
+  frame.buffer_id = sample->keep();
   frame.image = {buffer.data(), info->width, info->height, info->stride_bytes, info->format, {}};
   frame.image.meta.sequence = sequence_++;
   frame.image.meta.stamp.t_sample_ns = frame.image.meta.stamp.t_host_ns = core::monotonic_now_ns();

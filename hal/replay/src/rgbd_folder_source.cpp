@@ -5,6 +5,7 @@
 
 #include "edgepose/hal/replay/file_bytes.hpp"
 #include "edgepose/hal/replay/image_file.hpp"
+#include "replay_sample.hpp"
 
 namespace edgepose::hal::replay {
 
@@ -63,51 +64,34 @@ core::Status RgbdFolderSource::on_start() {
 }
 
 core::Result<RgbdFrame> RgbdFolderSource::on_acquire(std::int64_t timeout_ns) noexcept {
-  // Take the buffer first: when every buffer is lent, nothing is consumed and nothing is lost.
-  auto id = pool_.acquire();
-  if (!id) {
-    ++stats_.busy;
-    return fail(id.error());
-  }
-  if (auto waited = pacer_.wait(timeout_ns); !waited) {
-    (void)pool_.release(*id);
-    ++stats_.timeouts;
-    return fail(waited.error());
-  }
+  auto sample = ReplaySample::begin(pool_, pacer_, stats_, timeout_ns);
+  if (!sample) return fail(sample.error());
   const char* color_path = color_files_.next();
   const char* depth_path = depth_files_.next();
   if (color_path == nullptr || depth_path == nullptr) {
-    (void)pool_.release(*id);
     return fail(make_error(Errc::end_of_stream, "replay", "%s: all pairs played", config_.path.c_str()));
   }
-  auto reject = [&](const core::Error& e) {
-    (void)pool_.release(*id);
-    ++stats_.corrupt;
-    last_error_ = e;
-    return fail(e);
-  };
-  std::span<std::byte> buffer = pool_.buffer(*id);
+  std::span<std::byte> buffer = sample->buffer();
   std::span<std::byte> file = {file_bytes_.get(), config_.max_file_bytes};
   auto cbytes = read_file_into(color_path, file);
-  if (!cbytes) return reject(cbytes.error());
+  if (!cbytes) return sample->reject(cbytes.error(), last_error_);
   auto cinfo = decode_image(file.first(*cbytes), buffer.first(color_bytes_), color_path);
-  if (!cinfo) return reject(cinfo.error());
+  if (!cinfo) return sample->reject(cinfo.error(), last_error_);
   auto dbytes = read_file_into(depth_path, file);
-  if (!dbytes) return reject(dbytes.error());
+  if (!dbytes) return sample->reject(dbytes.error(), last_error_);
   auto dinfo = decode_image(file.first(*dbytes), buffer.subspan(color_bytes_), depth_path);
-  if (!dinfo) return reject(dinfo.error());
+  if (!dinfo) return sample->reject(dinfo.error(), last_error_);
   if (dinfo->format != core::PixelFormat::mono16 || dinfo->width != cinfo->width || dinfo->height != cinfo->height ||
       cinfo->width != config_.intrinsics.width || cinfo->height != config_.intrinsics.height) {
-    return reject(make_error(Errc::corrupt_data, "replay", "%s: pair differs in size or format from the first pair",
-                             depth_path));
+    return sample->reject(make_error(Errc::corrupt_data, "replay", "%s: pair differs in size or format from the first pair",
+                                     depth_path), last_error_);
   }
-  ++stats_.delivered;
 
   core::FrameMeta meta;
   meta.sequence = sequence_++;
   meta.stamp.t_sample_ns = meta.stamp.t_host_ns = core::monotonic_now_ns();
   RgbdFrame frame;
-  frame.buffer_id = *id;
+  frame.buffer_id = sample->keep();
   frame.color = {buffer.data(), cinfo->width, cinfo->height, cinfo->stride_bytes, cinfo->format, meta};
   frame.depth = {reinterpret_cast<const std::uint16_t*>(buffer.data() + color_bytes_), dinfo->width, dinfo->height,
                  dinfo->stride_bytes, config_.depth_scale_m, meta};

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "edgepose/core/buffer_pool.hpp"
 #include "edgepose/core/result.hpp"
 #include "edgepose/hal/source_stats.hpp"
 
@@ -34,6 +35,13 @@ class MockScript {
   /// Plays the next step: the sample index to deliver, or the error acquire() reports
   /// (timeout, disconnected, corrupt_data, end_of_stream), already counted in `stats`.
   core::Result<std::size_t> play(SourceStats& stats, const char* where) noexcept;
+  struct Turn {
+    std::uint32_t buffer_id;  ///< the pool buffer to fill
+    std::size_t sample;       ///< the sample to copy into it
+  };
+  /// What every mock source's acquire() starts with: take a pool buffer (busy when all are
+  /// lent, before any step is consumed), then play(). On an error the buffer is back in the pool.
+  core::Result<Turn> begin(core::BufferPool& pool, SourceStats& stats, const char* where) noexcept;
   /// Counts a delivered sample (and a reconnect if a disconnect came before it).
   void delivered(SourceStats& stats) noexcept;
   void rewind() noexcept { position_ = 0; }
