@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 edgepose_test(unit_core LABEL unit SOURCES core_types_test.cpp rotation_test.cpp DEPS edgepose::core)
 edgepose_test(unit_replay_formats LABEL unit
-              SOURCES point_cloud_file_test.cpp pnm_image_test.cpp file_bytes_test.cpp
+              SOURCES point_cloud_file_test.cpp point_cloud_mutation_test.cpp pnm_image_test.cpp file_bytes_test.cpp
               DEPS edgepose::hal_replay edgepose_test_support)
 edgepose_test(unit_board_file LABEL unit SOURCES board_file_test.cpp DEPS edgepose::runtime edgepose_test_support)

@@ -5,23 +5,28 @@
 #   tools/cross/build_and_test_aarch64.sh [extra cmake configure args...]
 #
 # Phases (each timed): setup (tools/cross/setup_aarch64.sh), configure, build, test.
-# Configures with the `jetson-orin` preset when CMakePresets.json has it, else with
-# toolchains/aarch64-linux-gnu.cmake directly; the build tree is build/aarch64 either way.
+# Configures with the `jetson-orin` preset when CMakePresets.json has it (build tree: the
+# preset's binaryDir), else with toolchains/aarch64-linux-gnu.cmake directly (build/aarch64).
 # Tests: ctest labels unit, contract and alloc (those that exist), run through
 # CMAKE_CROSSCOMPILING_EMULATOR.
 #
 # Environment:
 #   EDGEPOSE_SKIP_SETUP=1        do not run the installer
 #   EDGEPOSE_CROSS_PRESET=name   configure preset (default jetson-orin; "none" = toolchain only)
-#   EDGEPOSE_CROSS_BUILD_DIR=dir build tree (default build/aarch64)
+#   EDGEPOSE_CROSS_BUILD_DIR=dir build tree (default: preset binaryDir, or build/aarch64)
 #   EDGEPOSE_CROSS_LABELS=regex  ctest -L regex (default ^(unit|contract|alloc)$)
-#   EDGEPOSE_SYSROOT=dir         optional arm64 sysroot (see the toolchain file)
+#   EDGEPOSE_SYSROOT=dir         use this arm64 sysroot (see the toolchain file)
+#   EDGEPOSE_CROSS_SYSROOT=auto|multiarch|sysroot
+#       auto (default): Debian multiarch, unless the preset sets EDGEPOSE_WITH_OPENCV=ON and
+#       libopencv-imgcodecs cannot be had for arm64 beside amd64 OpenCV (it never can on
+#       Debian 12): then build/sysroot-aarch64 is made (tools/cross/make_sysroot_aarch64.sh,
+#       ~870 MB, 3-5 min once) and used. multiarch/sysroot force one or the other.
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cd "$ROOT"
-BUILD_DIR=${EDGEPOSE_CROSS_BUILD_DIR:-build/aarch64}
 PRESET=${EDGEPOSE_CROSS_PRESET:-jetson-orin}
+SYSROOT_MODE=${EDGEPOSE_CROSS_SYSROOT:-auto}
 LABELS=${EDGEPOSE_CROSS_LABELS:-'^(unit|contract|alloc)$'}
 JOBS=$(nproc 2>/dev/null || echo 2)
 
@@ -55,16 +60,69 @@ if [[ "$PRESET" != none && -f CMakePresets.json ]] &&
    cmake --list-presets=configure 2>/dev/null | grep -q "^ *\"$PRESET\""; then
   use_preset=1
 fi
+# preset_field <cacheVariable or "binaryDir">: value from CMakePresets.json (no inheritance).
+preset_field() {
+  /usr/bin/python3 - "$PRESET" "$1" "$ROOT" <<'PY' 2>/dev/null || true
+import json, sys
+name, field, root = sys.argv[1:4]
+for p in json.load(open("CMakePresets.json")).get("configurePresets", []):
+    if p.get("name") == name:
+        v = p.get(field) if field == "binaryDir" else p.get("cacheVariables", {}).get(field)
+        if isinstance(v, dict): v = v.get("value")
+        if v: print(str(v).replace("${sourceDir}", root).replace("${presetName}", name))
+PY
+}
 if [[ $use_preset -eq 1 ]]; then
-  # Command-line -B overrides the preset's binaryDir; a generator already cached is kept.
-  if [[ -f "$BUILD_DIR/CMakeCache.txt" ]]; then GEN=(); fi
-  phase configure cmake --preset "$PRESET" -B "$BUILD_DIR" "$@"
+  BUILD_DIR=${EDGEPOSE_CROSS_BUILD_DIR:-$(preset_field binaryDir)}
+fi
+BUILD_DIR=${BUILD_DIR:-${EDGEPOSE_CROSS_BUILD_DIR:-build/aarch64}}
+
+# Sysroot or multiarch.
+if [[ -z "${EDGEPOSE_SYSROOT:-}" ]]; then
+  want_sysroot=0
+  case "$SYSROOT_MODE" in
+    sysroot) want_sysroot=1 ;;
+    multiarch) ;;
+    auto)
+      opencv_mode=""
+      if [[ $use_preset -eq 1 ]]; then opencv_mode=$(preset_field EDGEPOSE_WITH_OPENCV); fi
+      for a in "$@"; do [[ "$a" =~ ^-DEDGEPOSE_WITH_OPENCV(:[A-Z]+)?=(.*)$ ]] && opencv_mode=${BASH_REMATCH[2]}; done
+      if [[ "${opencv_mode^^}" == ON ]] &&
+         [[ "$(dpkg-query -W -f='${db:Status-Status}' libopencv-imgcodecs-dev:arm64 2>/dev/null)" != installed ]]; then
+        echo "note: EDGEPOSE_WITH_OPENCV=ON needs libopencv-imgcodecs for arm64, which Debian multiarch"
+        echo "      cannot install beside amd64 OpenCV: using an arm64 sysroot instead"
+        want_sysroot=1
+      fi ;;
+    *) echo "error: EDGEPOSE_CROSS_SYSROOT=$SYSROOT_MODE (expected auto, multiarch or sysroot)"; exit 2 ;;
+  esac
+  if [[ $want_sysroot -eq 1 ]]; then
+    export EDGEPOSE_SYSROOT="$ROOT/build/sysroot-aarch64"
+    phase sysroot "$ROOT/tools/cross/make_sysroot_aarch64.sh" "$EDGEPOSE_SYSROOT"
+  fi
+fi
+SYSROOT_ARGS=()
+if [[ -n "${EDGEPOSE_SYSROOT:-}" ]]; then
+  SYSROOT_ARGS=(-DEDGEPOSE_SYSROOT="$EDGEPOSE_SYSROOT")
+  echo "target libraries: sysroot $EDGEPOSE_SYSROOT"
+else
+  echo "target libraries: Debian multiarch (/usr/lib/aarch64-linux-gnu)"
+fi
+if [[ -f "$BUILD_DIR/CMakeCache.txt" ]]; then
+  GEN=()  # a generator already cached is kept
+  cached=$(sed -n 's/^EDGEPOSE_SYSROOT:PATH=//p' "$BUILD_DIR/CMakeCache.txt")
+  if [[ "$cached" != "${EDGEPOSE_SYSROOT:-}" ]]; then
+    echo "note: $BUILD_DIR was configured for sysroot '${cached}'; starting it afresh"
+    rm -rf "$BUILD_DIR"
+  fi
+fi
+
+if [[ $use_preset -eq 1 ]]; then
+  phase configure cmake --preset "$PRESET" -B "$BUILD_DIR" "${SYSROOT_ARGS[@]}" "$@"
 else
   [[ "$PRESET" == none ]] || echo "note: no configure preset '$PRESET'; using the toolchain file"
-  if [[ -f "$BUILD_DIR/CMakeCache.txt" ]]; then GEN=(); fi
   phase configure cmake -S . -B "$BUILD_DIR" "${GEN[@]}" \
     -DCMAKE_TOOLCHAIN_FILE="$ROOT/toolchains/aarch64-linux-gnu.cmake" \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@"
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo "${SYSROOT_ARGS[@]}" "$@"
 fi
 
 # The emulator must be set, else tests (and gtest_discover_tests) cannot run.
