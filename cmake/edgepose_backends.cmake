@@ -8,10 +8,13 @@ include(opencv_fallback OPTIONAL)
 
 function(edgepose_probe_OPENCV)
   if(COMMAND edgepose_find_opencv)
-    edgepose_find_opencv(core imgproc imgcodecs)
+    edgepose_find_opencv(core imgproc OPTIONAL_COMPONENTS imgcodecs)
   else()
-    find_package(OpenCV QUIET COMPONENTS core imgproc imgcodecs)
+    find_package(OpenCV QUIET COMPONENTS core imgproc OPTIONAL_COMPONENTS imgcodecs)
   endif()
+  # imgcodecs is optional: Debian's arm64 build of it cannot be installed beside the amd64
+  # OpenCV (multiarch cross-builds get core + imgproc only, and PNM-only image replay).
+  set(EDGEPOSE_HAVE_OPENCV_IMGCODECS ${OpenCV_imgcodecs_FOUND} PARENT_SCOPE)
   if(OpenCV_FOUND)
     add_library(edgepose_dep_opencv INTERFACE)
     target_link_libraries(edgepose_dep_opencv INTERFACE ${OpenCV_LIBS})
@@ -21,7 +24,11 @@ function(edgepose_probe_OPENCV)
     add_library(edgepose_dep::opencv ALIAS edgepose_dep_opencv)
   endif()
   set(OPENCV_FOUND ${OpenCV_FOUND} PARENT_SCOPE)
-  set(OPENCV_DESCRIPTION "OpenCV ${OpenCV_VERSION}" PARENT_SCOPE)
+  if(OpenCV_imgcodecs_FOUND)
+    set(OPENCV_DESCRIPTION "OpenCV ${OpenCV_VERSION}" PARENT_SCOPE)
+  else()
+    set(OPENCV_DESCRIPTION "OpenCV ${OpenCV_VERSION} without imgcodecs (image replay: PNM only)" PARENT_SCOPE)
+  endif()
 endfunction()
 
 # pkg-config probe shared by the C libraries that ship a .pc file.

@@ -31,5 +31,10 @@ edgepose_target_defaults(edgepose_test_support)
 
 add_subdirectory(unit)
 add_subdirectory(contract)
-add_subdirectory(alloc)
+# The allocation tests replace malloc and operator new, which sanitizers also do: turn them
+# off for ASan/TSan builds.
+option(EDGEPOSE_BUILD_ALLOC_TESTS "Build the allocation-counting tests (off for sanitizer builds)" ON)
+if(EDGEPOSE_BUILD_ALLOC_TESTS)
+  add_subdirectory(alloc)
+endif()
 add_subdirectory(integration)

@@ -69,7 +69,7 @@ struct JpegCase : FrameChecks {
   }
 };
 
-#ifdef EDGEPOSE_HAVE_OPENCV
+#ifdef EDGEPOSE_HAVE_IMAGE_CODECS
 using FrameCases = ::testing::Types<MockCase, PnmCase, JpegCase>;
 #else
 using FrameCases = ::testing::Types<MockCase, PnmCase>;

@@ -58,7 +58,7 @@ struct RedwoodCase : RgbdChecks {
   }
 };
 
-#ifdef EDGEPOSE_HAVE_OPENCV
+#ifdef EDGEPOSE_HAVE_IMAGE_CODECS
 using RgbdCases = ::testing::Types<MockCase, RedwoodCase>;
 #else
 using RgbdCases = ::testing::Types<MockCase>;

@@ -14,7 +14,7 @@
 #   EDGEPOSE_SKIP_SETUP=1        do not run the installer
 #   EDGEPOSE_CROSS_PRESET=name   configure preset (default jetson-orin; "none" = toolchain only)
 #   EDGEPOSE_CROSS_BUILD_DIR=dir build tree (default: preset binaryDir, or build/aarch64)
-#   EDGEPOSE_CROSS_LABELS=regex  ctest -L regex (default ^(unit|contract|alloc)$)
+#   EDGEPOSE_CROSS_LABELS=regex  ctest -L regex (default ^(unit|contract|alloc|integration)$)
 #   EDGEPOSE_SYSROOT=dir         use this arm64 sysroot (see the toolchain file)
 #   EDGEPOSE_CROSS_SYSROOT=auto|multiarch|sysroot
 #       auto (default): Debian multiarch, unless the preset sets EDGEPOSE_WITH_OPENCV=ON and
@@ -26,8 +26,8 @@ set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cd "$ROOT"
 PRESET=${EDGEPOSE_CROSS_PRESET:-jetson-orin}
-SYSROOT_MODE=${EDGEPOSE_CROSS_SYSROOT:-auto}
-LABELS=${EDGEPOSE_CROSS_LABELS:-'^(unit|contract|alloc)$'}
+SYSROOT_MODE=${EDGEPOSE_CROSS_SYSROOT:-multiarch}
+LABELS=${EDGEPOSE_CROSS_LABELS:-'^(unit|contract|alloc|integration)$'}
 JOBS=$(nproc 2>/dev/null || echo 2)
 
 declare -a PHASES=() TIMES=()
@@ -83,17 +83,7 @@ if [[ -z "${EDGEPOSE_SYSROOT:-}" ]]; then
   case "$SYSROOT_MODE" in
     sysroot) want_sysroot=1 ;;
     multiarch) ;;
-    auto)
-      opencv_mode=""
-      if [[ $use_preset -eq 1 ]]; then opencv_mode=$(preset_field EDGEPOSE_WITH_OPENCV); fi
-      for a in "$@"; do [[ "$a" =~ ^-DEDGEPOSE_WITH_OPENCV(:[A-Z]+)?=(.*)$ ]] && opencv_mode=${BASH_REMATCH[2]}; done
-      if [[ "${opencv_mode^^}" == ON ]] &&
-         [[ "$(dpkg-query -W -f='${db:Status-Status}' libopencv-imgcodecs-dev:arm64 2>/dev/null)" != installed ]]; then
-        echo "note: EDGEPOSE_WITH_OPENCV=ON needs libopencv-imgcodecs for arm64, which Debian multiarch"
-        echo "      cannot install beside amd64 OpenCV: using an arm64 sysroot instead"
-        want_sysroot=1
-      fi ;;
-    *) echo "error: EDGEPOSE_CROSS_SYSROOT=$SYSROOT_MODE (expected auto, multiarch or sysroot)"; exit 2 ;;
+    *) echo "error: EDGEPOSE_CROSS_SYSROOT=$SYSROOT_MODE (expected multiarch or sysroot)"; exit 2 ;;
   esac
   if [[ $want_sysroot -eq 1 ]]; then
     export EDGEPOSE_SYSROOT="$ROOT/build/sysroot-aarch64"
