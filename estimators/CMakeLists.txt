@@ -1,8 +1,19 @@
 # SPDX-License-Identifier: Apache-2.0
 # Estimators depend on hal/core only (ARCHITECTURE.md, rule 1).
-add_library(edgepose_est_scan_centroid scan_centroid/src/scan_centroid.cpp)
-add_library(edgepose::est_scan_centroid ALIAS edgepose_est_scan_centroid)
-target_include_directories(edgepose_est_scan_centroid PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/scan_centroid/include>)
-target_link_libraries(edgepose_est_scan_centroid PUBLIC edgepose::core)
-edgepose_target_defaults(edgepose_est_scan_centroid)
+
+# edgepose_estimator(<name> <folder> SOURCES ... [DEPS ...]): edgepose_est_<name> with alias.
+function(edgepose_estimator name folder)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  list(TRANSFORM ARG_SOURCES PREPEND ${folder}/src/)
+  add_library(edgepose_est_${name} ${ARG_SOURCES})
+  add_library(edgepose::est_${name} ALIAS edgepose_est_${name})
+  target_include_directories(edgepose_est_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${folder}/include>)
+  target_link_libraries(edgepose_est_${name} PUBLIC edgepose::core ${ARG_DEPS})
+  edgepose_target_defaults(edgepose_est_${name})
+endfunction()
+
+edgepose_estimator(scan_centroid scan_centroid SOURCES scan_centroid.cpp)
+edgepose_estimator(registration registration
+  SOURCES se3.cpp voxel_hash_index.cpp voxel_grid.cpp voxel_map.cpp robust_kernel.cpp degeneracy.cpp icp.cpp)
+edgepose_estimator(lidar_odometry lidar_odometry
+  SOURCES adaptive_threshold.cpp deskew.cpp lidar_odometry.cpp DEPS edgepose::est_registration)

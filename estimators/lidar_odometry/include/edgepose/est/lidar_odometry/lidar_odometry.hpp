@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: Apache-2.0
+/// LidarOdometry: the pose of a spinning lidar (a drone in a tunnel) in the frame of its first
+/// sweep, from each sweep alone: crop, deskew, downsample, register to a local voxel map (or the
+/// previous sweep), detect degenerate directions and hold the prediction along them.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <vector>
+
+#include "edgepose/core/pose.hpp"
+#include "edgepose/core/views.hpp"
+#include "edgepose/est/lidar_odometry/adaptive_threshold.hpp"
+#include "edgepose/est/lidar_odometry/deskew.hpp"
+#include "edgepose/est/registration/icp.hpp"
+#include "edgepose/est/registration/voxel_grid.hpp"
+#include "edgepose/est/registration/voxel_map.hpp"
+
+namespace edgepose::est {
+
+class LidarOdometry {
+ public:
+  enum class Mode : std::uint8_t {
+    frame_to_frame,  ///< register each sweep to the previous one (the seed paper's method)
+    frame_to_map,    ///< register to a local voxel map of recent sweeps (default)
+  };
+
+  struct Config {
+    Mode mode = Mode::frame_to_map;
+    IcpConfig icp;
+    double min_range_m = 0.5;     ///< closer returns are the drone itself or rotor wash
+    double max_range_m = 60.0;
+    /// Box around the sensor to drop (the airframe), in the lidar frame; empty when min >= max.
+    Eigen::Vector3d self_box_min_m = Eigen::Vector3d(-0.3, -0.3, -0.3);
+    Eigen::Vector3d self_box_max_m = Eigen::Vector3d(0.3, 0.3, 0.3);
+    double voxel_m = 0.3;          ///< map voxel; sweeps are sampled at 0.5x (map) and 1.5x (registration)
+    int max_points_per_voxel = 20;
+    double map_radius_m = 40.0;    ///< map voxels beyond this from the sensor are evicted
+    double outlier_radius_m = 0.0; ///< > 0: drop points with fewer than outlier_min_neighbours within
+    int outlier_min_neighbours = 2;
+    bool deskew = true;
+    double sweep_period_s = 0.1;   ///< for time-from-azimuth when a sweep carries no point times
+    SpinDirection spin = SpinDirection::clockwise;
+    AdaptiveThreshold::Config threshold;
+  };
+
+  /// Sizes fixed at construction (from the board file's capacities).
+  struct Capacity {
+    std::size_t max_points = 131072;  ///< points per sweep; more are dropped and counted
+    std::size_t max_map_voxels = 200000;
+  };
+
+  /// An external motion prior for the next sweep (IMU / attitude integration): the motion of
+  /// the sensor since the previous sweep. Replaces the constant-velocity prediction.
+  struct Prior {
+    Eigen::Isometry3d delta = Eigen::Isometry3d::Identity();
+  };
+
+  struct Result {
+    Eigen::Isometry3d T_world_lidar = Eigen::Isometry3d::Identity();  ///< world = first sweep's lidar frame
+    bool converged = false;
+    int iterations = 0;
+    std::size_t points_in = 0;        ///< of the sweep
+    std::size_t points_used = 0;      ///< registered (after crop and downsampling)
+    std::size_t points_dropped = 0;   ///< beyond capacity (sweep or map)
+    std::size_t correspondences = 0;
+    double rmse_m = 0;
+    double threshold_m = 0;           ///< correspondence distance used
+    std::uint8_t degenerate_axes = 0; ///< PoseMsg bits [tx ty tz rx ry rz], lidar frame
+    Matrix6d H = Matrix6d::Zero();
+    Matrix6d covariance = Matrix6d::Zero();  ///< rmse^2 H^-1 on constrained directions; 1e6 on degenerate ones
+    core::PoseStatus status = core::PoseStatus::ok;
+  };
+
+  LidarOdometry(const Config& config, const Capacity& capacity);
+
+  /// Processes one sweep. The first sweep defines the world frame (identity pose).
+  /// Never allocates after construction.
+  Result update(const core::PointsView& sweep, const std::optional<Prior>& prior = std::nullopt) noexcept;
+
+  /// The result as a PoseMsg (parent "odom", child "lidar").
+  static core::PoseMsg to_pose(const Result& result, const core::FrameMeta& meta, std::uint64_t sequence) noexcept;
+
+  void reset() noexcept;
+  const VoxelMap& map() const noexcept { return map_; }
+
+ private:
+  /// Scratch that lives as long as the estimator; the hot path only clear()s it.
+  struct Workspace {
+    std::vector<Eigen::Vector3d> points;
+    std::vector<float> times_s;
+    std::vector<Eigen::Vector3d> map_points;   // 0.5 voxel sample, added to the map
+    std::vector<Eigen::Vector3d> icp_points;   // 1.5 voxel sample, registered
+    std::vector<Eigen::Vector3d> world_points;
+  };
+  std::size_t crop(const core::PointsView& sweep) noexcept;
+
+  Config config_;
+  Capacity capacity_;
+  Workspace ws_;
+  VoxelGrid grid_;
+  VoxelMap map_;
+  AdaptiveThreshold threshold_;
+  Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d last_delta_ = Eigen::Isometry3d::Identity();
+  std::int64_t last_stamp_ns_ = 0;
+  bool first_ = true;
+};
+
+}  // namespace edgepose::est

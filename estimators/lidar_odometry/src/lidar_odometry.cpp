@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "edgepose/est/lidar_odometry/lidar_odometry.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+namespace edgepose::est {
+
+namespace {
+constexpr double kDegenerateVariance = 1e6;
+// Below this many correspondences the registration cannot be trusted at all.
+constexpr std::size_t kMinCorrespondences = 50;
+
+void reserve_all(std::vector<Eigen::Vector3d>& v, std::size_t n) { v.reserve(n); }
+}  // namespace
+
+LidarOdometry::LidarOdometry(const Config& config, const Capacity& capacity)
+    : config_(config),
+      capacity_(capacity),
+      grid_(capacity.max_points),
+      map_({config.voxel_m, config.max_points_per_voxel, config.map_radius_m}, capacity.max_map_voxels),
+      threshold_(config.threshold) {
+  reserve_all(ws_.points, capacity.max_points);
+  reserve_all(ws_.map_points, capacity.max_points);
+  reserve_all(ws_.icp_points, capacity.max_points);
+  reserve_all(ws_.world_points, capacity.max_points);
+  ws_.times_s.reserve(capacity.max_points);
+}
+
+void LidarOdometry::reset() noexcept {
+  map_.clear();
+  threshold_.reset();
+  pose_.setIdentity();
+  last_delta_.setIdentity();
+  first_ = true;
+}
+
+std::size_t LidarOdometry::crop(const core::PointsView& sweep) noexcept {
+  ws_.points.clear();
+  ws_.times_s.clear();
+  std::size_t dropped = 0;
+  const double min_sq = config_.min_range_m * config_.min_range_m;
+  const double max_sq = config_.max_range_m * config_.max_range_m;
+  const bool box = (config_.self_box_min_m.array() < config_.self_box_max_m.array()).all();
+  for (const core::Point& pt : sweep.points) {
+    const Eigen::Vector3d p(pt.x_m, pt.y_m, pt.z_m);
+    const double r2 = p.squaredNorm();
+    if (!(r2 >= min_sq && r2 <= max_sq)) continue;  // also drops NaN
+    if (box && (p.array() > config_.self_box_min_m.array()).all() && (p.array() < config_.self_box_max_m.array()).all()) continue;
+    if (ws_.points.size() == capacity_.max_points) {
+      ++dropped;
+      continue;
+    }
+    ws_.points.push_back(p);
+    ws_.times_s.push_back(pt.t_rel_s);
+  }
+  if (!sweep.has(core::kFieldTime)) {
+    times_from_azimuth(ws_.points, config_.sweep_period_s, config_.spin, ws_.times_s);
+  }
+  return dropped;
+}
+
+LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const std::optional<Prior>& prior) noexcept {
+  Result result;
+  result.points_in = sweep.size();
+  result.points_dropped = crop(sweep);
+
+  // Time between sweeps turns the last motion into a twist per second for deskewing.
+  const std::int64_t stamp = sweep.meta.stamp.t_sample_ns;
+  const double dt_s = (!first_ && stamp > last_stamp_ns_) ? static_cast<double>(stamp - last_stamp_ns_) * 1e-9
+                                                          : config_.sweep_period_s;
+  last_stamp_ns_ = stamp;
+  const Eigen::Isometry3d predicted_delta = prior ? prior->delta : last_delta_;
+  if (config_.deskew && !first_) {
+    deskew(ws_.points, ws_.times_s, se3_log(predicted_delta) / dt_s);
+  }
+
+  // Two samples of the sweep (KISS-ICP Sec. III-B): a fine one for the map, a coarse one to register.
+  result.points_dropped += grid_.downsample(ws_.points, 0.5 * config_.voxel_m, ws_.map_points).dropped;
+  if (config_.outlier_radius_m > 0) grid_.remove_isolated(ws_.map_points, config_.outlier_radius_m, config_.outlier_min_neighbours);
+  grid_.downsample(ws_.map_points, 1.5 * config_.voxel_m, ws_.icp_points);
+  result.points_used = ws_.icp_points.size();
+
+  const Eigen::Isometry3d predicted = pose_ * predicted_delta;
+  if (first_) {
+    result.T_world_lidar = pose_;
+    result.converged = true;
+  } else {
+    result.threshold_m = threshold_.threshold_m();
+    const IcpResult icp = align(ws_.icp_points, map_, predicted, result.threshold_m, result.threshold_m / 3.0, config_.icp);
+    result.T_world_lidar = icp.T_map_source;
+    result.converged = icp.converged;
+    result.iterations = icp.iterations;
+    result.correspondences = icp.correspondences;
+    result.rmse_m = icp.rmse_m;
+    result.H = icp.H;
+    result.degenerate_axes = degenerate_axes(icp.degeneracy, icp.T_map_source.rotation());
+    threshold_.update(predicted.inverse() * icp.T_map_source);
+
+    // Covariance rmse^2 H^-1 on the constrained subspace; degenerate directions get a huge variance.
+    Matrix6d info = Matrix6d::Zero();
+    for (int i = 0; i < 6; ++i) {
+      const Vector6d v = icp.degeneracy.eigenvectors.col(i);
+      const double lambda = icp.degeneracy.eigenvalues(i) * static_cast<double>(std::max<std::size_t>(icp.correspondences, 1));
+      const bool degenerate = i < icp.degeneracy.degenerate_count || lambda <= 0;
+      const double variance = degenerate ? kDegenerateVariance : std::max(result.rmse_m * result.rmse_m, 1e-6) / lambda;
+      info += variance * v * v.transpose();
+    }
+    result.covariance = info;
+    if (icp.correspondences < kMinCorrespondences) {
+      result.status = core::PoseStatus::lost;
+    } else if (result.degenerate_axes != 0) {
+      result.status = core::PoseStatus::degenerate;
+    }
+  }
+
+  last_delta_ = first_ ? Eigen::Isometry3d::Identity() : pose_.inverse() * result.T_world_lidar;
+  pose_ = result.T_world_lidar;
+  first_ = false;
+
+  // The map takes the fine sample, in world coordinates.
+  if (config_.mode == Mode::frame_to_frame) map_.clear();
+  ws_.world_points.clear();
+  for (const Eigen::Vector3d& p : ws_.map_points) ws_.world_points.push_back(pose_ * p);
+  result.points_dropped += map_.add(ws_.world_points);
+  map_.evict_far_from(pose_.translation());
+  return result;
+}
+
+core::PoseMsg LidarOdometry::to_pose(const Result& result, const core::FrameMeta& meta, std::uint64_t sequence) noexcept {
+  core::PoseMsg pose;
+  pose.parent = "odom";
+  pose.child = "lidar";
+  pose.T_parent_child = result.T_world_lidar;
+  pose.covariance = result.covariance;
+  pose.status = result.status;
+  pose.degenerate_axes = result.degenerate_axes;
+  pose.quality = result.points_used > 0 ? static_cast<float>(static_cast<double>(result.correspondences) /
+                                                            static_cast<double>(result.points_used))
+                                        : 0.0f;
+  pose.sequence = sequence;
+  pose.t_capture_ns = meta.stamp.t_sample_ns;
+  return pose;
+}
+
+}  // namespace edgepose::est

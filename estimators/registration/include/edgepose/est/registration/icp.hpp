@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: Apache-2.0
+/// Scan-to-map registration: point-to-point and point-to-plane ICP and NDT in one robust
+/// Gauss-Newton loop on SE(3), with degeneracy-aware updates. Never allocates.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <span>
+#include <string_view>
+
+#include "edgepose/est/registration/degeneracy.hpp"
+#include "edgepose/est/registration/robust_kernel.hpp"
+#include "edgepose/est/registration/voxel_map.hpp"
+
+namespace edgepose::est {
+
+enum class IcpMethod : std::uint8_t {
+  point_to_point,  ///< r = T p - q, q the nearest map point (Besl & McKay 1992)
+  point_to_plane,  ///< r = n . (T p - q), n the normal of q's voxel (Chen & Medioni 1992)
+  ndt,             ///< r = T p - mu with the cell's inverse covariance, score-weighted (Magnusson 2009)
+};
+
+std::string_view to_string(IcpMethod m) noexcept;
+/// Parses the CLI names: icp-p2p, icp-p2l, ndt.
+std::optional<IcpMethod> parse_icp_method(std::string_view name) noexcept;
+
+struct IcpConfig {
+  IcpMethod method = IcpMethod::point_to_plane;
+  RobustKernel kernel = RobustKernel::geman_mcclure;
+  int max_iterations = 30;
+  double convergence_step = 1e-4;   ///< stop when |delta| (m, rad) falls below
+  /// Eigenvalues below this of the geometric constraint matrix sum(J J^T) / n, J = [n; p x n]
+  /// over correspondences on planar voxels, are degenerate (0 turns the check off). A
+  /// direction seen by a fraction f of the normals scores about f (translation, unitless).
+  double degeneracy_threshold = 0.003;
+  double damping = 0.0;  ///< Levenberg-Marquardt-style lambda added to H's diagonal (0: Gauss-Newton)
+};
+
+struct IcpResult {
+  Eigen::Isometry3d T_map_source = Eigen::Isometry3d::Identity();
+  bool converged = false;
+  int iterations = 0;
+  std::size_t correspondences = 0;
+  double rmse_m = 0;       ///< of the inlier residuals at the last iteration
+  Matrix6d H = Matrix6d::Zero();  ///< Gauss-Newton Hessian at the solution, [t; r] left perturbation
+  Degeneracy degeneracy;   ///< of the geometric constraint matrix (see IcpConfig)
+};
+
+/// Aligns `source` (points in the source frame) to `map`, starting from `initial`.
+/// Correspondences farther than max_correspondence_m are rejected; kernel_scale sets the
+/// robust kernel's width (KISS-ICP uses a third of the threshold).
+IcpResult align(std::span<const Eigen::Vector3d> source, const VoxelMap& map, const Eigen::Isometry3d& initial,
+                double max_correspondence_m, double kernel_scale, const IcpConfig& config) noexcept;
+
+}  // namespace edgepose::est

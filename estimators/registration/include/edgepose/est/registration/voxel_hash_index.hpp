@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: Apache-2.0
+/// VoxelHashIndex: a fixed-capacity open-addressing map from integer voxel coordinates to a
+/// slot number, cleared in O(1) by a generation counter. The spatial index of every grid here.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace edgepose::est {
+
+using VoxelKey = Eigen::Vector3i;
+
+/// Integer voxel of a point for cells of 1 / inv_size metres.
+inline VoxelKey voxel_of(const Eigen::Vector3d& p, double inv_size) noexcept {
+  return {static_cast<int>(std::floor(p.x() * inv_size)), static_cast<int>(std::floor(p.y() * inv_size)),
+          static_cast<int>(std::floor(p.z() * inv_size))};
+}
+
+class VoxelHashIndex {
+ public:
+  static constexpr std::int32_t kNone = -1;
+
+  /// Room for `max_entries`; the table is the next power of two >= 2x that (load <= 0.5).
+  /// Allocates; the only allocating call.
+  explicit VoxelHashIndex(std::size_t max_entries);
+
+  /// Forgets every entry in O(1).
+  void clear() noexcept;
+  /// The slot stored for `key`, or kNone.
+  std::int32_t find(const VoxelKey& key) const noexcept;
+  /// Stores `slot` for a new key. Returns false when the key exists already or the index is
+  /// full (max_entries reached): the caller counts the drop.
+  bool insert(const VoxelKey& key, std::int32_t slot) noexcept;
+  std::size_t size() const noexcept { return size_; }
+  std::size_t max_entries() const noexcept { return max_entries_; }
+
+ private:
+  // Teschner et al. 2003 spatial hash: xor of coordinates times large primes.
+  static std::size_t hash(const VoxelKey& k) noexcept {
+    return (static_cast<std::size_t>(static_cast<std::uint32_t>(k.x())) * 73856093U) ^
+           (static_cast<std::size_t>(static_cast<std::uint32_t>(k.y())) * 19349669U) ^
+           (static_cast<std::size_t>(static_cast<std::uint32_t>(k.z())) * 83492791U);
+  }
+
+  struct Entry {
+    VoxelKey key;
+    std::int32_t slot;
+    std::uint32_t generation;  // valid only when equal to generation_
+  };
+  std::vector<Entry> table_;
+  std::size_t mask_ = 0;
+  std::size_t max_entries_ = 0;
+  std::size_t size_ = 0;
+  std::uint32_t generation_ = 1;
+};
+
+}  // namespace edgepose::est

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: Apache-2.0
+/// VoxelMap: the local map of registration targets: a voxel hash holding a bounded number of
+/// points per voxel (KISS-ICP, Vizzo et al. 2023, Sec. III-C), with each voxel's plane and
+/// distribution computed on demand for point-to-plane ICP and NDT. Fixed memory.
+#pragma once
+
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+#include "edgepose/est/registration/voxel_hash_index.hpp"
+
+namespace edgepose::est {
+
+class VoxelMap {
+ public:
+  struct Config {
+    double voxel_m = 0.5;             ///< map cell size
+    int max_points_per_voxel = 20;    ///< later points in a full voxel are ignored
+    double max_distance_m = 60.0;     ///< voxels farther than this from the sensor are evicted
+  };
+  /// Room for `max_voxels` voxels. Allocates once.
+  VoxelMap(const Config& config, std::size_t max_voxels);
+
+  void clear() noexcept;
+  /// Adds world-frame points. Returns how many were dropped because the map was full.
+  std::size_t add(std::span<const Eigen::Vector3d> points) noexcept;
+  /// Forgets voxels farther than max_distance_m from `center` (rebuilds the index in place).
+  void evict_far_from(const Eigen::Vector3d& center) noexcept;
+
+  /// The closest map point to `q` within `max_distance_m`, searched in the 3x3x3 voxels
+  /// around q, skipping voxels whose box is already farther than the best so far.
+  struct Neighbour {
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+    std::int32_t voxel = -1;
+    double distance_sq = 0;
+  };
+  bool nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbour& out) const noexcept;
+
+  /// Plane and distribution of a voxel's points (computed once per change of the voxel).
+  struct Shape {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< eigenvector of the smallest eigenvalue
+    Eigen::Matrix3d information = Eigen::Matrix3d::Zero();  ///< regularised inverse covariance (NDT)
+    bool planar = false;   ///< enough points and a clear smallest eigenvalue: a usable normal
+    bool valid = false;    ///< at least 5 points
+  };
+  const Shape& shape(std::int32_t voxel) const noexcept;
+  /// The voxel containing q, or -1.
+  std::int32_t voxel_at(const Eigen::Vector3d& q) const noexcept;
+
+  std::size_t voxel_count() const noexcept { return records_used_; }
+  std::size_t point_count() const noexcept;
+  std::size_t capacity() const noexcept { return max_voxels_; }
+  const Config& config() const noexcept { return config_; }
+
+ private:
+  struct Record {
+    VoxelKey key;
+    int count = 0;
+    bool shape_dirty = true;
+  };
+  void rebuild_index() noexcept;
+  const Eigen::Vector3d* points_of(std::size_t record) const noexcept {
+    return &points_[record * static_cast<std::size_t>(config_.max_points_per_voxel)];
+  }
+
+  Config config_;
+  double inv_voxel_;
+  std::size_t max_voxels_;
+  VoxelHashIndex index_;
+  std::vector<Record> records_;
+  std::vector<Eigen::Vector3d> points_;  // max_voxels * max_points_per_voxel
+  mutable std::vector<Shape> shapes_;
+  std::size_t records_used_ = 0;
+};
+
+}  // namespace edgepose::est

@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "edgepose/est/registration/icp.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+namespace edgepose::est {
+
+namespace {
+
+struct Accumulator {
+  Matrix6d H = Matrix6d::Zero();
+  // Geometric constraint of the correspondences: n n^T terms of those on planar surfaces only,
+  // whatever the residual. A point-to-point Hessian adds identity to the translation block per
+  // correspondence and so hides a degenerate direction; a corner voxel is ambiguous.
+  Matrix6d constraint = Matrix6d::Zero();
+  std::size_t constraint_n = 0;
+  Vector6d b = Vector6d::Zero();
+  double sum_sq = 0;
+  std::size_t n = 0;
+
+  // Adds w * J^T J and w * J^T r for a vector residual with Jacobian [I, -hat(p)] (left perturbation).
+  void add_point(const Eigen::Vector3d& p, const Eigen::Vector3d& r, const Eigen::Matrix3d& W) {
+    Eigen::Matrix<double, 3, 6> J;
+    J.leftCols<3>().setIdentity();
+    J.rightCols<3>() = -hat(p);
+    H.noalias() += J.transpose() * W * J;
+    b.noalias() += J.transpose() * W * r;
+  }
+  // Scalar residual n . (p - q): Jacobian n^T [I, -hat(p)] = [n^T, (p x n)^T].
+  static Vector6d plane_jacobian(const Eigen::Vector3d& p, const Eigen::Vector3d& normal) {
+    Vector6d J;
+    J.head<3>() = normal;
+    J.tail<3>() = p.cross(normal);
+    return J;
+  }
+  void add_plane(const Eigen::Vector3d& p, const Eigen::Vector3d& normal, double r, double w) {
+    const Vector6d J = plane_jacobian(p, normal);
+    H.noalias() += w * J * J.transpose();
+    b.noalias() += w * r * J;
+  }
+  void add_constraint(const Eigen::Vector3d& p, const Eigen::Vector3d& normal) {
+    const Vector6d J = plane_jacobian(p, normal);
+    constraint.noalias() += J * J.transpose();
+    ++constraint_n;
+  }
+};
+
+void accumulate(std::span<const Eigen::Vector3d> source, const VoxelMap& map, const Eigen::Isometry3d& T,
+                double max_corr, double scale, const IcpConfig& config, Accumulator& acc) {
+  VoxelMap::Neighbour nn;
+  for (const Eigen::Vector3d& ps : source) {
+    const Eigen::Vector3d p = T * ps;
+    if (config.method == IcpMethod::ndt) {
+      const std::int32_t cell = map.voxel_at(p);
+      if (cell < 0) continue;
+      const VoxelMap::Shape& s = map.shape(cell);
+      if (!s.valid) continue;
+      const Eigen::Vector3d r = p - s.mean;
+      const double m = r.dot(s.information * r);
+      if (m > 9.0 * 3.0) continue;  // beyond ~5 sigma in 3 dof: not this cell's surface
+      // Magnusson's score exp(-m / 2) as the IRLS weight of a Mahalanobis residual.
+      const double w = std::exp(-0.5 * m);
+      acc.add_point(p, r, w * s.information);
+      if (s.planar) acc.add_constraint(p, s.normal);
+      acc.sum_sq += r.squaredNorm();
+      ++acc.n;
+      continue;
+    }
+    if (!map.nearest(p, max_corr, nn)) continue;
+    const Eigen::Vector3d d = p - nn.point;
+    const VoxelMap::Shape& s = map.shape(nn.voxel);
+    if (s.planar) acc.add_constraint(p, s.normal);
+    if (config.method == IcpMethod::point_to_plane) {
+      if (s.planar) {
+        const double r = s.normal.dot(d);
+        acc.add_plane(p, s.normal, r, robust_weight(config.kernel, std::abs(r), scale));
+        acc.sum_sq += r * r;
+        ++acc.n;
+        continue;
+      }
+    }
+    const double w = robust_weight(config.kernel, d.norm(), scale);
+    acc.add_point(p, d, w * Eigen::Matrix3d::Identity());
+    acc.sum_sq += d.squaredNorm();
+    ++acc.n;
+  }
+}
+
+}  // namespace
+
+std::string_view to_string(IcpMethod m) noexcept {
+  switch (m) {
+    case IcpMethod::point_to_point: return "icp-p2p";
+    case IcpMethod::point_to_plane: return "icp-p2l";
+    case IcpMethod::ndt: return "ndt";
+  }
+  return "unknown";
+}
+
+std::optional<IcpMethod> parse_icp_method(std::string_view name) noexcept {
+  for (auto m : {IcpMethod::point_to_point, IcpMethod::point_to_plane, IcpMethod::ndt}) {
+    if (to_string(m) == name) return m;
+  }
+  return std::nullopt;
+}
+
+IcpResult align(std::span<const Eigen::Vector3d> source, const VoxelMap& map, const Eigen::Isometry3d& initial,
+                double max_correspondence_m, double kernel_scale, const IcpConfig& config) noexcept {
+  IcpResult result;
+  result.T_map_source = initial;
+  for (int it = 0; it < config.max_iterations; ++it) {
+    Accumulator acc;
+    accumulate(source, map, result.T_map_source, max_correspondence_m, kernel_scale, config, acc);
+    result.iterations = it + 1;
+    result.correspondences = acc.n;
+    result.H = acc.H;
+    result.rmse_m = acc.n > 0 ? std::sqrt(acc.sum_sq / static_cast<double>(acc.n)) : 0;
+    if (acc.n < 6) break;  // fewer residuals than unknowns: keep the prior
+    Matrix6d H = acc.H;
+    H.diagonal().array() += config.damping;
+    Vector6d step = -H.ldlt().solve(acc.b);
+    if (config.degeneracy_threshold > 0) {
+      result.degeneracy = analyse_degeneracy(acc.constraint, acc.constraint_n, config.degeneracy_threshold);
+      step = result.degeneracy.projection * step;  // Zhang et al. 2016: no motion along degenerate directions
+    }
+    result.T_map_source = se3_exp(step) * result.T_map_source;
+    if (step.norm() < config.convergence_step) {
+      result.converged = true;
+      break;
+    }
+  }
+  return result;
+}
+
+}  // namespace edgepose::est

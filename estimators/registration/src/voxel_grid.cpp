@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "edgepose/est/registration/voxel_grid.hpp"
+
+namespace edgepose::est {
+
+VoxelGrid::VoxelGrid(std::size_t max_points) : index_(max_points), counts_(max_points, 0), max_points_(max_points) {}
+
+VoxelGrid::Counts VoxelGrid::downsample(std::span<const Eigen::Vector3d> in, double voxel_m,
+                                        std::vector<Eigen::Vector3d>& out) noexcept {
+  Counts counts;
+  out.clear();
+  index_.clear();
+  const double inv = 1.0 / voxel_m;
+  for (const Eigen::Vector3d& p : in) {
+    if (index_.find(voxel_of(p, inv)) != VoxelHashIndex::kNone) continue;
+    if (out.size() == out.capacity() || !index_.insert(voxel_of(p, inv), static_cast<std::int32_t>(out.size()))) {
+      ++counts.dropped;
+      continue;
+    }
+    out.push_back(p);  // within the reserved capacity: no allocation
+  }
+  counts.kept = out.size();
+  return counts;
+}
+
+std::size_t VoxelGrid::remove_isolated(std::vector<Eigen::Vector3d>& points, double radius_m, int min_neighbours) noexcept {
+  index_.clear();
+  const double inv = 1.0 / radius_m;
+  std::size_t voxels = 0;
+  for (const Eigen::Vector3d& p : points) {
+    const VoxelKey k = voxel_of(p, inv);
+    const std::int32_t slot = index_.find(k);
+    if (slot != VoxelHashIndex::kNone) {
+      ++counts_[static_cast<std::size_t>(slot)];
+    } else if (voxels < max_points_ && index_.insert(k, static_cast<std::int32_t>(voxels))) {
+      counts_[voxels++] = 1;
+    }
+  }
+  std::size_t kept = 0;
+  for (const Eigen::Vector3d& p : points) {
+    const VoxelKey k = voxel_of(p, inv);
+    int n = -1;  // the point itself is not its own neighbour
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dz = -1; dz <= 1; ++dz) {
+          const std::int32_t slot = index_.find(k + VoxelKey(dx, dy, dz));
+          if (slot != VoxelHashIndex::kNone) n += counts_[static_cast<std::size_t>(slot)];
+        }
+      }
+    }
+    if (n >= min_neighbours) points[kept++] = p;
+  }
+  const std::size_t removed = points.size() - kept;
+  points.resize(kept);  // shrinking never allocates
+  return removed;
+}
+
+}  // namespace edgepose::est

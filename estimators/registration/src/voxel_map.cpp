@@ -1,0 +1,153 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "edgepose/est/registration/voxel_map.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+namespace edgepose::est {
+
+namespace {
+constexpr int kMinShapePoints = 5;
+// A voxel is planar when its smallest spread is well below the middle one (Pauly et al. 2002
+// surface variation); then its normal is trusted for point-to-plane residuals.
+constexpr double kPlanarRatio = 0.1;
+// NDT covariances are regularised so the smallest eigenvalue is at least this fraction of the
+// largest (Magnusson 2009, Sec. 6.2), keeping a flat cell's information finite.
+constexpr double kNdtMinEigenRatio = 0.01;
+}  // namespace
+
+VoxelMap::VoxelMap(const Config& config, std::size_t max_voxels)
+    : config_(config),
+      inv_voxel_(1.0 / config.voxel_m),
+      max_voxels_(max_voxels),
+      index_(max_voxels),
+      records_(max_voxels),
+      points_(max_voxels * static_cast<std::size_t>(config.max_points_per_voxel)),
+      shapes_(max_voxels) {}
+
+void VoxelMap::clear() noexcept {
+  index_.clear();
+  records_used_ = 0;
+}
+
+std::size_t VoxelMap::add(std::span<const Eigen::Vector3d> points) noexcept {
+  std::size_t dropped = 0;
+  const auto per_voxel = static_cast<std::size_t>(config_.max_points_per_voxel);
+  for (const Eigen::Vector3d& p : points) {
+    const VoxelKey key = voxel_of(p, inv_voxel_);
+    std::int32_t slot = index_.find(key);
+    if (slot == VoxelHashIndex::kNone) {
+      if (records_used_ == max_voxels_) {
+        ++dropped;
+        continue;
+      }
+      slot = static_cast<std::int32_t>(records_used_++);
+      index_.insert(key, slot);
+      records_[static_cast<std::size_t>(slot)] = {key, 0, true};
+    }
+    Record& r = records_[static_cast<std::size_t>(slot)];
+    if (r.count < config_.max_points_per_voxel) {
+      points_[static_cast<std::size_t>(slot) * per_voxel + static_cast<std::size_t>(r.count++)] = p;
+      r.shape_dirty = true;
+    }
+  }
+  return dropped;
+}
+
+void VoxelMap::evict_far_from(const Eigen::Vector3d& center) noexcept {
+  const double max_sq = config_.max_distance_m * config_.max_distance_m;
+  const auto per_voxel = static_cast<std::size_t>(config_.max_points_per_voxel);
+  std::size_t kept = 0;
+  bool moved = false;
+  for (std::size_t i = 0; i < records_used_; ++i) {
+    const Record& r = records_[i];
+    if ((points_[i * per_voxel] - center).squaredNorm() > max_sq) {
+      moved = true;
+      continue;
+    }
+    if (kept != i) {
+      records_[kept] = r;
+      std::copy_n(&points_[i * per_voxel], r.count, &points_[kept * per_voxel]);
+      records_[kept].shape_dirty = true;
+    }
+    ++kept;
+  }
+  records_used_ = kept;
+  if (moved) rebuild_index();
+}
+
+void VoxelMap::rebuild_index() noexcept {
+  index_.clear();
+  for (std::size_t i = 0; i < records_used_; ++i) index_.insert(records_[i].key, static_cast<std::int32_t>(i));
+}
+
+std::size_t VoxelMap::point_count() const noexcept {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < records_used_; ++i) n += static_cast<std::size_t>(records_[i].count);
+  return n;
+}
+
+std::int32_t VoxelMap::voxel_at(const Eigen::Vector3d& q) const noexcept { return index_.find(voxel_of(q, inv_voxel_)); }
+
+bool VoxelMap::nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbour& out) const noexcept {
+  const VoxelKey center = voxel_of(q, inv_voxel_);
+  double best = max_distance_m * max_distance_m;
+  bool found = false;
+  const Eigen::Vector3d local = q * inv_voxel_ - center.cast<double>();  // position inside its voxel, [0, 1)^3
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        // Distance from q to the neighbour voxel's box: skip it if that already loses.
+        const Eigen::Vector3d gap(dx < 0 ? local.x() : (dx > 0 ? 1 - local.x() : 0),
+                                  dy < 0 ? local.y() : (dy > 0 ? 1 - local.y() : 0),
+                                  dz < 0 ? local.z() : (dz > 0 ? 1 - local.z() : 0));
+        if (gap.squaredNorm() * config_.voxel_m * config_.voxel_m >= best) continue;
+        const std::int32_t slot = index_.find(center + VoxelKey(dx, dy, dz));
+        if (slot == VoxelHashIndex::kNone) continue;
+        const Record& r = records_[static_cast<std::size_t>(slot)];
+        const Eigen::Vector3d* pts = points_of(static_cast<std::size_t>(slot));
+        for (int i = 0; i < r.count; ++i) {
+          const double d = (pts[i] - q).squaredNorm();
+          if (d < best) {
+            best = d;
+            out.point = pts[i];
+            out.voxel = slot;
+            found = true;
+          }
+        }
+      }
+    }
+  }
+  out.distance_sq = best;
+  return found;
+}
+
+const VoxelMap::Shape& VoxelMap::shape(std::int32_t voxel) const noexcept {
+  const auto v = static_cast<std::size_t>(voxel);
+  Record& r = const_cast<Record&>(records_[v]);  // the cache is logically const
+  Shape& s = shapes_[v];
+  if (!r.shape_dirty) return s;
+  r.shape_dirty = false;
+  s = Shape{};
+  if (r.count < kMinShapePoints) return s;
+  const Eigen::Vector3d* pts = points_of(v);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int i = 0; i < r.count; ++i) mean += pts[i];
+  mean /= r.count;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < r.count; ++i) cov += (pts[i] - mean) * (pts[i] - mean).transpose();
+  cov /= r.count - 1;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov);
+  const Eigen::Vector3d ev = eig.eigenvalues().cwiseMax(0.0);  // ascending
+  s.mean = mean;
+  s.normal = eig.eigenvectors().col(0);
+  s.planar = ev(0) < kPlanarRatio * ev(1);
+  const double floor = std::max(ev(2) * kNdtMinEigenRatio, 1e-6);
+  s.information = eig.eigenvectors() * ev.cwiseMax(floor).cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
+  s.valid = true;
+  return s;
+}
+
+}  // namespace edgepose::est

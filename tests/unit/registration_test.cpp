@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: Apache-2.0
+// Registration core: SE(3) maps, voxel structures, ICP on the real outdoor lidar pair and on
+// synthetic scenes with a known answer, degeneracy in a featureless corridor.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <fstream>
+#include <random>
+
+#include "edgepose/est/registration/icp.hpp"
+#include "edgepose/est/registration/se3.hpp"
+#include "edgepose/est/registration/voxel_grid.hpp"
+#include "edgepose/est/registration/voxel_map.hpp"
+#include "test_files.hpp"
+
+namespace edgepose::est {
+namespace {
+
+std::vector<Eigen::Vector3d> to_eigen(const std::vector<core::Point>& pts) {
+  std::vector<Eigen::Vector3d> out;
+  for (const auto& p : pts) out.emplace_back(p.x_m, p.y_m, p.z_m);
+  return out;
+}
+
+double rotation_deg(const Eigen::Matrix3d& R) { return Eigen::AngleAxisd(R).angle() * 180.0 / 3.14159265358979; }
+
+TEST(Se3, ExpAndLogAreInverse) {
+  std::mt19937 rng(1);
+  std::normal_distribution<double> n(0, 0.7);
+  for (int i = 0; i < 200; ++i) {
+    Vector6d xi;
+    for (int k = 0; k < 6; ++k) xi(k) = n(rng);
+    EXPECT_LT((se3_log(se3_exp(xi)) - xi).norm(), 1e-9);
+  }
+  Vector6d small = Vector6d::Zero();
+  small(3) = 1e-14;
+  EXPECT_LT((se3_exp(small).matrix() - Eigen::Matrix4d::Identity()).norm(), 1e-12);
+}
+
+TEST(VoxelHashIndex, FindsWhatItStoredAndClearsInConstantTime) {
+  VoxelHashIndex index(100);
+  for (int i = 0; i < 100; ++i) ASSERT_TRUE(index.insert(VoxelKey(i, -i, i * 7), i));
+  EXPECT_FALSE(index.insert(VoxelKey(1000, 0, 0), 100)) << "full";
+  EXPECT_FALSE(index.insert(VoxelKey(3, -3, 21), 5)) << "duplicate";
+  EXPECT_EQ(index.find(VoxelKey(42, -42, 294)), 42);
+  EXPECT_EQ(index.find(VoxelKey(42, 42, 294)), VoxelHashIndex::kNone);
+  index.clear();
+  EXPECT_EQ(index.size(), 0U);
+  EXPECT_EQ(index.find(VoxelKey(42, -42, 294)), VoxelHashIndex::kNone);
+}
+
+TEST(VoxelGrid, KeepsOnePointPerVoxelAndDropsIsolatedOnes) {
+  std::vector<Eigen::Vector3d> in;
+  for (int i = 0; i < 1000; ++i) in.emplace_back(0.001 * i, 0, 0);  // 1 m line
+  in.emplace_back(50, 50, 50);                                      // a lone return
+  VoxelGrid grid(2000);
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(2000);
+  const auto counts = grid.downsample(in, 0.1, out);
+  EXPECT_EQ(counts.kept, 11U);  // ten 0.1 m cells on the line, one far away
+  EXPECT_EQ(grid.remove_isolated(out, 0.15, 1), 1U);
+  EXPECT_EQ(out.size(), 10U);
+}
+
+TEST(VoxelMap, NearestIsTheTrueNearestWithinRange) {
+  VoxelMap map({0.5, 20, 100}, 10000);
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(-3, 3);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 3000; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  EXPECT_EQ(map.add(pts), 0U);
+  std::size_t stored = map.point_count();
+  for (int q = 0; q < 200; ++q) {
+    const Eigen::Vector3d query(u(rng), u(rng), u(rng));
+    VoxelMap::Neighbour nn;
+    if (!map.nearest(query, 0.5, nn)) continue;
+    // Brute force over the stored points must not find anything closer.
+    double best = 1e9;
+    for (const auto& p : pts) best = std::min(best, (p - query).squaredNorm());
+    EXPECT_GE(nn.distance_sq + 1e-12, best);
+    if (stored == pts.size()) {
+      EXPECT_NEAR(nn.distance_sq, best, 1e-12);
+    }
+  }
+  map.evict_far_from(Eigen::Vector3d(1000, 0, 0));
+  EXPECT_EQ(map.voxel_count(), 0U);
+}
+
+Eigen::Matrix4d read_matrix(const std::string& path) {
+  std::ifstream in(path);
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) in >> m(r, c);
+  }
+  return m;
+}
+
+// The real pair's reference transform is itself a careful registration (see shared/data).
+TEST(Icp, RealOutdoorPairWithin5cmAndHalfADegree) {
+  const auto target = to_eigen(test::load_cloud(test::shared_data("lidar_pair_outdoor/251370668.pcd")));
+  const auto source_all = to_eigen(test::load_cloud(test::shared_data("lidar_pair_outdoor/251371071.pcd")));
+  const Eigen::Matrix4d reference = read_matrix(test::shared_data("lidar_pair_outdoor/relative.txt"));
+  VoxelGrid grid(200000);
+  std::vector<Eigen::Vector3d> target_ds, source_ds;
+  target_ds.reserve(200000);
+  source_ds.reserve(200000);
+  grid.downsample(target, 0.25, target_ds);
+  grid.downsample(source_all, 0.5, source_ds);
+  for (IcpMethod method : {IcpMethod::point_to_plane, IcpMethod::point_to_point, IcpMethod::ndt}) {
+    VoxelMap::Config mc{method == IcpMethod::ndt ? 1.0 : 0.5, 20, 200};
+    VoxelMap map(mc, 200000);
+    map.add(target_ds);
+    IcpConfig cfg;
+    cfg.method = method;
+    cfg.max_iterations = 100;
+    cfg.degeneracy_threshold = 0;
+    // Coarse-to-fine correspondence distance, as the odometry's adaptive threshold does.
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    for (double d : {2.0, 1.0, 0.5}) T = align(source_ds, map, T, d, d / 3, cfg).T_map_source;
+    const Eigen::Matrix4d err = reference.inverse() * T.matrix();
+    const double err_m = err.block<3, 1>(0, 3).norm();
+    const double err_deg = rotation_deg(err.block<3, 3>(0, 0));
+    SCOPED_TRACE(std::string(to_string(method)));
+    if (method == IcpMethod::point_to_plane) {
+      EXPECT_LT(err_m, 0.05);
+      EXPECT_LT(err_deg, 0.5);
+    } else {
+      EXPECT_LT(err_m, 0.25) << "the other methods converge to the same basin";
+    }
+    std::printf("%s: %.3f m %.3f deg from the reference\n", std::string(to_string(method)).c_str(), err_m, err_deg);
+  }
+}
+
+// A long 2 x 2 m box corridor along x; optionally with support arches every 2 m: frames
+// 0.2 m thick along x standing 0.15 m in from every wall, as in a mine roadway. Samples are
+// jittered by `seed` so that two scans never share a sampling grid (a shared grid gives
+// point-to-point ICP false minima one spacing apart).
+std::vector<Eigen::Vector3d> corridor(double length, bool with_arches, unsigned seed = 0) {
+  std::vector<Eigen::Vector3d> pts;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.02, 0.02);
+  auto ring = [&](double x, double half) {
+    for (double s = -half; s <= half; s += 0.05) {
+      pts.emplace_back(x + jitter(rng), -half, s + jitter(rng));
+      pts.emplace_back(x + jitter(rng), half, s + jitter(rng));
+      pts.emplace_back(x + jitter(rng), s + jitter(rng), -half);
+      pts.emplace_back(x + jitter(rng), s + jitter(rng), half);
+    }
+  };
+  for (double x = -length / 2; x <= length / 2; x += 0.05) {
+    const double local = std::fmod(x + length, 2.0);
+    const bool in_arch = with_arches && local < 0.2;
+    ring(x, in_arch ? 0.85 : 1.0);
+    if (with_arches && (local < 0.05 || std::abs(local - 0.2) < 0.025)) {
+      for (double d = 0.85; d < 1.0; d += 0.05) ring(x, d);  // the arch's faces across the axis
+    }
+  }
+  return pts;
+}
+
+TEST(Icp, FeaturelessCorridorIsDegenerateAlongItsAxisAndHoldsThePrior) {
+  const auto target = corridor(20, false);
+  VoxelMap map({0.3, 20, 100}, 100000);
+  map.add(target);
+  std::vector<Eigen::Vector3d> source;
+  const Eigen::Isometry3d truth = se3_exp((Vector6d() << 0.5, 0.05, -0.03, 0.0, 0.0, 0.02).finished());
+  for (const auto& p : corridor(6, false, 1)) source.push_back(truth.inverse() * p);
+  IcpConfig cfg;
+  Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
+  prior.translation().x() = 0.3;  // the motion model says 0.3 m along the axis
+  IcpResult r = align(source, map, prior, 1.0, 0.3, cfg);
+  ASSERT_GE(r.degeneracy.degenerate_count, 1);
+  EXPECT_NE(degenerate_axes(r.degeneracy, r.T_map_source.rotation()) & 1U, 0U) << "tx flagged";
+  EXPECT_NEAR(r.T_map_source.translation().x(), 0.3, 0.005) << "along the axis the prior is kept, not slid";
+  EXPECT_NEAR(r.T_map_source.translation().y(), 0.05, 0.01) << "across the axis it is corrected";
+  EXPECT_NEAR(r.T_map_source.translation().z(), -0.03, 0.01);
+}
+
+TEST(Icp, FeaturesAlongTheCorridorRemoveTheDegeneracy) {
+  const auto target = corridor(20, true);
+  VoxelMap map({0.3, 20, 100}, 100000);
+  map.add(target);
+  std::vector<Eigen::Vector3d> source;
+  // An along-axis error of 8 cm, the size a motion prediction misses by at 10 Hz.
+  const Eigen::Isometry3d truth = se3_exp((Vector6d() << 0.08, 0.05, -0.03, 0.01, -0.01, 0.02).finished());
+  for (const auto& p : corridor(20, true, 1)) {
+    if (std::abs(p.x()) < 5) source.push_back(truth.inverse() * p);
+  }
+  IcpConfig cfg;
+  IcpResult r = align(source, map, Eigen::Isometry3d::Identity(), 1.0, 0.3, cfg);
+  for (int k = 0; k < 3; ++k) r = align(source, map, r.T_map_source, 0.5, 0.15, cfg);
+  EXPECT_EQ(r.degeneracy.degenerate_count, 0);
+  EXPECT_LT((r.T_map_source.translation() - truth.translation()).norm(), 0.01);
+}
+
+}  // namespace
+}  // namespace edgepose::est
