@@ -1,10 +1,11 @@
 # SPDX-License-Identifier: Apache-2.0
 # The runtime (board files, backend registry, runner) as a library the tests link, and the CLI.
 add_library(edgepose_runtime src/board_file.cpp src/backend_registry.cpp src/runner.cpp src/cli_args.cpp
+            src/odometry_config.cpp src/trajectory_metrics.cpp
             src/json_line.cpp)
 add_library(edgepose::runtime ALIAS edgepose_runtime)
 target_include_directories(edgepose_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
-target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_replay edgepose::est_scan_centroid PRIVATE yaml-cpp)
+target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_replay edgepose::est_scan_centroid edgepose::est_lidar_odometry yaml-cpp)
 edgepose_target_defaults(edgepose_runtime)
 
 # Which backends this binary has, for `edgepose version`.
@@ -20,7 +21,7 @@ foreach(row IN LISTS summary)
 endforeach()
 
 add_executable(edgepose src/main.cpp src/commands.cpp src/cmd_run.cpp src/cmd_version.cpp src/cmd_board.cpp
-               src/cmd_cloud_info.cpp)
+               src/cmd_cloud_info.cpp src/cmd_odometry.cpp src/cmd_eval_traj.cpp)
 target_link_libraries(edgepose PRIVATE edgepose::runtime)
 target_compile_definitions(edgepose PRIVATE
   EDGEPOSE_VERSION="${PROJECT_VERSION}" EDGEPOSE_ARCH="${CMAKE_SYSTEM_PROCESSOR}"

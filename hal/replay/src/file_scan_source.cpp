@@ -2,6 +2,9 @@
 #include "edgepose/hal/replay/file_scan_source.hpp"
 
 #include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "edgepose/hal/replay/file_bytes.hpp"
 #include "replay_sample.hpp"
@@ -40,11 +43,28 @@ core::Status FileScanSource::on_configure() {
       config_.format ? std::span(kExtensions).subspan(static_cast<std::size_t>(*config_.format), 1) : std::span(kExtensions);
   EDGEPOSE_TRY(files_.open(config_.path, wanted));
   files_.set_loop(config_.loop);
+  EDGEPOSE_TRY(load_sweep_times());
   pacer_.set_rate_hz(config_.rate_hz);
   file_bytes_ = std::make_unique<std::byte[]>(config_.max_file_bytes);
   scratch_bytes_ = config_.max_points * kMaxBytesPerPoint;
   scratch_ = std::make_unique<std::byte[]>(scratch_bytes_);
   return pool_.configure(config_.buffers, config_.max_points * sizeof(Point));
+}
+
+core::Status FileScanSource::load_sweep_times() {
+  sweep_times_ns_.clear();
+  const std::filesystem::path folder(config_.path);
+  for (const auto& candidate : {folder / "times.txt", folder.parent_path() / "times.txt"}) {
+    std::ifstream in(candidate);
+    if (!in || !std::filesystem::is_directory(folder)) continue;
+    for (double t; in >> t;) sweep_times_ns_.push_back(static_cast<std::int64_t>(std::llround(t * 1e9)));
+    if (sweep_times_ns_.size() != files_.size()) {
+      return fail(make_error(Errc::invalid_config, "replay", "%s: %zu times for %zu sweeps", candidate.c_str(),
+                             sweep_times_ns_.size(), files_.size()));
+    }
+    return {};
+  }
+  return {};
 }
 
 core::Status FileScanSource::on_start() {
@@ -73,7 +93,11 @@ core::Result<Scan> FileScanSource::on_acquire(std::int64_t timeout_ns) noexcept 
   scan.view.points = {points, parsed->points_stored};
   scan.view.fields = parsed->fields;
   scan.view.meta.sequence = sequence_++;
-  scan.view.meta.stamp.t_sample_ns = scan.view.meta.stamp.t_host_ns = core::monotonic_now_ns();
+  scan.view.meta.stamp.t_host_ns = core::monotonic_now_ns();
+  // Files replay their recorded time when they have one; else 0 on the replay time base, so that
+  // estimators fall back to their nominal sweep period instead of trusting read times.
+  scan.view.meta.stamp.base = core::TimeBase::replay;
+  scan.view.meta.stamp.t_sample_ns = sweep_times_ns_.empty() ? 0 : sweep_times_ns_[files_.last_index()];
   return scan;
 }
 

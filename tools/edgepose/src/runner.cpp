@@ -99,8 +99,9 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
       const auto result = estimator_.update(scan->view);
       last = est::ScanCentroid::to_pose(result, scan->view.meta, sequence_++);
       last_frames_ = last;
+      const std::int64_t t_host_ns = scan->view.meta.stamp.t_host_ns;
       (void)source_->release(*scan);
-      last.latency_ns = core::monotonic_now_ns() - last.t_capture_ns;
+      last.latency_ns = core::monotonic_now_ns() - t_host_ns;  // host clock: the sample time may be a sensor's
       publish(last, summary);
       ++summary.frames;
     } else {

@@ -23,6 +23,8 @@ class FileSequence {
   /// The next file's path, or nullptr at the end (when not looping). Never allocates.
   const char* next() noexcept;
   void rewind() noexcept { position_ = 0; }
+  /// Index of the file next() returned last (valid after a non-null next()).
+  std::size_t last_index() const noexcept { return position_ - 1; }
   void set_loop(bool loop) noexcept { loop_ = loop; }
 
   std::size_t size() const noexcept { return files_.size(); }

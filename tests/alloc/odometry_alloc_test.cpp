@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: Apache-2.0
+// Lidar odometry in fixed memory: after warm-up, an update per sweep allocates nothing, for
+// every registration method and both modes.
+#include <gtest/gtest.h>
+
+#include "alloc_counter.hpp"
+#include "edgepose/est/lidar_odometry/lidar_odometry.hpp"
+#include "test_files.hpp"
+
+namespace edgepose::test {
+namespace {
+
+TEST(OdometryAllocations, UpdateIsAllocationFreeAfterWarmup) {
+  // Two real outdoor sweeps, alternated: the map keeps changing, so no path stays unexercised.
+  const std::vector<core::Point> a = load_cloud(shared_data("lidar_pair_outdoor/251370668.pcd"));
+  const std::vector<core::Point> b = load_cloud(shared_data("lidar_pair_outdoor/251371071.pcd"));
+  for (auto method : {est::IcpMethod::point_to_plane, est::IcpMethod::point_to_point, est::IcpMethod::ndt}) {
+    for (auto mode : {est::LidarOdometry::Mode::frame_to_map, est::LidarOdometry::Mode::frame_to_frame}) {
+      est::LidarOdometry::Config config;
+      config.icp.method = method;
+      config.mode = mode;
+      config.voxel_m = 0.5;
+      config.outlier_radius_m = 0.5;
+      est::LidarOdometry odometry(config, {131072, 200000});
+      auto run = [&](int i) {
+        core::PointsView view{i % 2 == 0 ? a : b, core::kFieldXyz | core::kFieldIntensity, {}};
+        view.meta.stamp.t_sample_ns = std::int64_t{i} * 100'000'000;
+        return odometry.update(view);
+      };
+      for (int i = 0; i < 3; ++i) run(i);
+      AllocationScope scope;
+      for (int i = 3; i < 9; ++i) ASSERT_GT(run(i).correspondences, 0U);
+      EXPECT_EQ(scope.counted().total(), 0U) << est::to_string(method) << (mode == est::LidarOdometry::Mode::frame_to_map ? " map" : " f2f");
+    }
+  }
+}
+
+}  // namespace
+}  // namespace edgepose::test

@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: Apache-2.0
+// edgepose odometry: lidar odometry over a recorded sequence, one KITTI pose line per sweep.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "cli_args.hpp"
+#include "commands.hpp"
+#include "edgepose/est/lidar_odometry/lidar_odometry.hpp"
+#include "edgepose/hal/replay/file_scan_source.hpp"
+#include "json_line.hpp"
+#include "odometry_config.hpp"
+
+namespace edgepose::tools {
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: edgepose odometry --input PATH [--format kitti|pcd|ply] [--method icp-p2p|icp-p2l|ndt]\n"
+    "                         [--mode f2f|map] [--config odometry.yaml] --output poses.txt [--json]\n\n"
+    "Runs lidar odometry over a sequence (a folder of sweeps, or a KITTI sequence folder with velodyne/\n"
+    "and times.txt) and writes one KITTI pose line per sweep (row-major 3x4, the first identity).\n"
+    "Prints frames, median and p99 ms per sweep and the degenerate-frame count at the end (with --json\n"
+    "as one JSON object on stdout's last line). Options override the config file.";
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), q * static_cast<double>(v.size() - 1) + 0.5));
+  return v[i];
+}
+
+void progress(std::size_t done, std::size_t total, double ms) {
+  constexpr int kWidth = 30;
+  const int filled = total > 0 ? static_cast<int>(kWidth * done / total) : 0;
+  std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu sweeps, %.2f ms", filled, "##############################", kWidth - filled, "",
+               done, total, ms);
+}
+
+}  // namespace
+
+int cmd_odometry(int argc, char** argv) {
+  const CliArgs args(argc, argv, 2, {"--json", "--help"}, {"--input", "--format", "--method", "--mode", "--config", "--output", "--lidar", "--meta"});
+  if (args.flag("--help")) {
+    std::puts(kUsage);
+    return kExitOk;
+  }
+  auto usage_error = [](const std::string& what) {
+    std::fprintf(stderr, "edgepose odometry: %s\n", what.c_str());
+    return kExitUsage;
+  };
+  if (!args.error().empty()) return usage_error(args.error());
+  if (!args.option("--input") || !args.option("--output")) return usage_error("--input PATH and --output FILE are required");
+  if (args.option("--lidar") || args.option("--meta") || args.option("--format") == "pcap") {
+    return usage_error("pcap input (--format pcap, --lidar, --meta) needs the lidar packet HAL, not in this build yet");
+  }
+
+  est::LidarOdometry::Config config;
+  if (auto c = args.option("--config")) {
+    if (auto ok = load_odometry_config(*c, config); !ok) return usage_error(std::string(ok.error().message()));
+  }
+  if (auto m = args.option("--method")) {
+    auto method = est::parse_icp_method(*m);
+    if (!method) return usage_error("--method: expected icp-p2p, icp-p2l or ndt, got '" + *m + "'");
+    config.icp.method = *method;
+  }
+  if (auto m = args.option("--mode")) {
+    if (*m != "f2f" && *m != "map") return usage_error("--mode: expected f2f or map, got '" + *m + "'");
+    config.mode = *m == "f2f" ? est::LidarOdometry::Mode::frame_to_frame : est::LidarOdometry::Mode::frame_to_map;
+  }
+
+  hal::replay::FileScanSource::Config source_config;
+  source_config.path = *args.option("--input");
+  if (std::filesystem::is_directory(source_config.path + "/velodyne")) source_config.path += "/velodyne";  // KITTI layout
+  if (auto f = args.option("--format")) {
+    source_config.format = hal::replay::parse_cloud_format(*f);
+    if (!source_config.format) return usage_error("--format: expected kitti, pcd, ply or pcap, got '" + *f + "'");
+  }
+  hal::replay::FileScanSource source(source_config);
+  if (auto ok = source.configure(); !ok) return usage_error(std::string(ok.error().message()));
+
+  std::FILE* out = std::fopen(args.option("--output")->c_str(), "w");
+  if (out == nullptr) return usage_error(*args.option("--output") + ": cannot create");
+
+  est::LidarOdometry odometry(config, {source_config.max_points, 400000});
+  std::vector<double> ms;
+  std::size_t degenerate = 0;
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  (void)source.start();
+  for (;;) {
+    auto scan = source.acquire(0);
+    if (!scan) {
+      if (scan.error().code == core::Errc::end_of_stream) break;
+      std::fclose(out);
+      if (tty) std::fputc('\n', stderr);
+      return usage_error(std::string(scan.error().message()));
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto result = odometry.update(scan->view);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    (void)source.release(*scan);
+    if (result.status == core::PoseStatus::degenerate) ++degenerate;
+    const Eigen::Matrix4d T = result.T_world_lidar.matrix();
+    std::fprintf(out, "%.9e %.9e %.9e %.9e %.9e %.9e %.9e %.9e %.9e %.9e %.9e %.9e\n", T(0, 0), T(0, 1), T(0, 2), T(0, 3),
+                 T(1, 0), T(1, 1), T(1, 2), T(1, 3), T(2, 0), T(2, 1), T(2, 2), T(2, 3));
+    if (tty) progress(ms.size(), source.file_count(), ms.back());
+  }
+  std::fclose(out);
+  if (tty) std::fputc('\n', stderr);
+  const double median = percentile(ms, 0.5);
+  const double p99 = percentile(ms, 0.99);
+  if (args.flag("--json")) {
+    JsonLine j;
+    j.add("frames", static_cast<std::uint64_t>(ms.size())).add("ms_median", median).add("ms_p99", p99)
+        .add("degenerate_frames", static_cast<std::uint64_t>(degenerate));
+    std::puts(j.str().c_str());
+  } else {
+    std::printf("frames %zu, median %.2f ms, p99 %.2f ms per sweep, %zu degenerate frames\n", ms.size(), median, p99, degenerate);
+  }
+  return kExitOk;
+}
+
+}  // namespace edgepose::tools
