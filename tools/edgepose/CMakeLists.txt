@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # The runtime (board files, backend registry, runner) as a library the tests link, and the CLI.
 add_library(edgepose_runtime src/board_file.cpp src/backend_registry.cpp src/runner.cpp src/cli_args.cpp
-            src/odometry_config.cpp src/trajectory_metrics.cpp
+            src/odometry_config.cpp src/trajectory_metrics.cpp src/scan_estimator.cpp
             src/json_line.cpp)
 add_library(edgepose::runtime ALIAS edgepose_runtime)
 target_include_directories(edgepose_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)

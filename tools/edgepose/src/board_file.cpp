@@ -104,6 +104,7 @@ Board parse_board(const YAML::Node& root, const std::string& file) {
     c.buffers = f.count("buffers", 1, 64, c.buffers);
     c.max_image_width = f.count("max_image_width", 1, 16384, c.max_image_width);
     c.max_image_height = f.count("max_image_height", 1, 16384, c.max_image_height);
+    c.max_map_voxels = f.count("max_map_voxels", 1, 1u << 24, c.max_map_voxels);
     f.reject_unknown();
   }
 
@@ -113,9 +114,10 @@ Board parse_board(const YAML::Node& root, const std::string& file) {
 
   {
     Fields f(top.get("estimator", true), "estimator");
-    b.estimator.kind = f.one_of("kind", {"scan-centroid"}, true);
+    b.estimator.kind = f.one_of("kind", {"scan-centroid", "lidar-odometry"}, true);
     b.estimator.input = f.string("input", true);
     b.estimator.min_points = f.count("min_points", 1, 1u << 24, b.estimator.min_points);
+    b.estimator.config = resolve(file, f.string("config", false));
     f.reject_unknown();
     bool found = false;
     for (const auto& s : b.sources) found = found || s.name == b.estimator.input;

@@ -20,6 +20,7 @@ struct Capacities {
   std::size_t buffers = 4;                 ///< per source buffer pool
   std::size_t max_image_width = 4096;
   std::size_t max_image_height = 3072;
+  std::size_t max_map_voxels = 200000;     ///< lidar odometry's local map
 };
 
 /// One data source: a backend name and its device or file settings.
@@ -36,9 +37,10 @@ struct SourceSpec {
 };
 
 struct EstimatorSpec {
-  std::string kind;   ///< "scan-centroid" until the real estimators land
-  std::string input;  ///< a source name
-  std::size_t min_points = 10;
+  std::string kind;    ///< "scan-centroid" (placeholder) or "lidar-odometry"
+  std::string input;   ///< a source name
+  std::size_t min_points = 10;  ///< scan-centroid: fewer points is no_target
+  std::string config;  ///< lidar-odometry: settings YAML, resolved against the board file
 };
 
 struct OutputSpec {

@@ -25,7 +25,7 @@ core::Error named(const char* what, const std::string& name, const core::Error& 
 }
 }  // namespace
 
-Runner::Runner(const Board& board) : board_(board), estimator_({board.estimator.min_points, 200.0f}) {}
+Runner::Runner(const Board& board) : board_(board) {}
 
 core::Result<std::unique_ptr<Runner>> Runner::build(const Board& board) {
   std::unique_ptr<Runner> runner(new Runner(board));
@@ -33,6 +33,9 @@ core::Result<std::unique_ptr<Runner>> Runner::build(const Board& board) {
   auto source = make_scan_source(input, board.capacities);
   if (!source) return fail(named("source", input.name, source.error()));
   runner->source_ = std::move(*source);
+  auto estimator = make_scan_estimator(board);
+  if (!estimator) return fail(named("estimator", board.estimator.kind, estimator.error()));
+  runner->estimator_ = std::move(*estimator);
   if (auto ok = runner->source_->configure(); !ok) return fail(named("source", input.name, ok.error()));
   for (const OutputSpec& out : board.outputs) {
     auto sink = make_pose_sink(out);
@@ -96,8 +99,7 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
     auto scan = source_->acquire(timeout_ns);
     const std::int64_t now = core::monotonic_now_ns();
     if (scan) {
-      const auto result = estimator_.update(scan->view);
-      last = est::ScanCentroid::to_pose(result, scan->view.meta, sequence_++);
+      last = estimator_->update(scan->view, sequence_++);
       last_frames_ = last;
       const std::int64_t t_host_ns = scan->view.meta.stamp.t_host_ns;
       (void)source_->release(*scan);

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "board_file.hpp"
-#include "edgepose/est/scan_centroid.hpp"
 #include "edgepose/hal/pose_sink.hpp"
 #include "edgepose/hal/scan_source.hpp"
+#include "scan_estimator.hpp"
 
 namespace edgepose::tools {
 
@@ -42,10 +42,10 @@ class Runner {
 
   Board board_;
   std::unique_ptr<hal::ScanSource> source_;
-  est::ScanCentroid estimator_;
+  std::unique_ptr<ScanEstimator> estimator_;
   std::vector<std::unique_ptr<hal::PoseSink>> sinks_;
   std::uint64_t sequence_ = 0;
-  core::PoseMsg last_frames_ = est::ScanCentroid::to_pose({}, {}, 0);  // frame names for status-only messages
+  core::PoseMsg last_frames_;  // frame names for status-only messages
 };
 
 }  // namespace edgepose::tools
