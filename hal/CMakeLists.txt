@@ -10,3 +10,4 @@ edgepose_target_defaults(edgepose_hal)
 
 add_subdirectory(mock)
 add_subdirectory(replay)
+add_subdirectory(lidar)

@@ -178,7 +178,7 @@ TEST(Icp, FeaturelessCorridorIsDegenerateAlongItsAxisAndHoldsThePrior) {
 
 TEST(Icp, FeaturesAlongTheCorridorRemoveTheDegeneracy) {
   const auto target = corridor(20, true);
-  VoxelMap map({0.3, 20, 100}, 100000);
+  VoxelMap map({0.3, 200, 100}, 100000);  // room for the whole dense wall in each voxel
   map.add(target);
   std::vector<Eigen::Vector3d> source;
   // An along-axis error of 8 cm, the size a motion prediction misses by at 10 Hz.

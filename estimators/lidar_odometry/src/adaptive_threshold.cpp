@@ -19,7 +19,7 @@ void AdaptiveThreshold::update(const Eigen::Isometry3d& deviation) noexcept {
 
 double AdaptiveThreshold::threshold_m() const noexcept {
   if (count_ == 0) return config_.initial_threshold_m;
-  return 3.0 * std::sqrt(sum_sq_ / count_);  // Eq. 5
+  return std::min(3.0 * std::sqrt(sum_sq_ / count_), config_.max_threshold_m);  // Eq. 5, bounded
 }
 
 }  // namespace edgepose::est

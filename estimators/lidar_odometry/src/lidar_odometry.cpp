@@ -10,6 +10,8 @@ namespace {
 constexpr double kDegenerateVariance = 1e6;
 // Below this many correspondences the registration cannot be trusted at all.
 constexpr std::size_t kMinCorrespondences = 50;
+// More rotation than this between prediction and result in one sweep is a failed registration.
+constexpr double kMaxRotationJumpRad = 0.2;
 
 void reserve_all(std::vector<Eigen::Vector3d>& v, std::size_t n) { v.reserve(n); }
 }  // namespace
@@ -19,7 +21,8 @@ LidarOdometry::LidarOdometry(const Config& config, const Capacity& capacity)
       capacity_(capacity),
       grid_(capacity.max_points),
       map_({config.voxel_m, config.max_points_per_voxel, config.map_radius_m}, capacity.max_map_voxels),
-      threshold_(config.threshold) {
+      threshold_({config.threshold.initial_threshold_m, config.threshold.min_motion_m, config.max_range_m,
+                  config.threshold.max_threshold_m}) {
   reserve_all(ws_.points, capacity.max_points);
   reserve_all(ws_.map_points, capacity.max_points);
   reserve_all(ws_.icp_points, capacity.max_points);
@@ -76,9 +79,9 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
   }
 
   // Two samples of the sweep (KISS-ICP Sec. III-B): a fine one for the map, a coarse one to register.
-  result.points_dropped += grid_.downsample(ws_.points, 0.5 * config_.voxel_m, ws_.map_points).dropped;
+  result.points_dropped += grid_.downsample(ws_.points, config_.map_sample_m, ws_.map_points).dropped;
   if (config_.outlier_radius_m > 0) grid_.remove_isolated(ws_.map_points, config_.outlier_radius_m, config_.outlier_min_neighbours);
-  grid_.downsample(ws_.map_points, 1.5 * config_.voxel_m, ws_.icp_points);
+  grid_.downsample(ws_.map_points, config_.scan_sample_m, ws_.icp_points);
   result.points_used = ws_.icp_points.size();
 
   const Eigen::Isometry3d predicted = pose_ * predicted_delta;
@@ -107,14 +110,29 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
       info += variance * v * v.transpose();
     }
     result.covariance = info;
-    if (icp.correspondences < kMinCorrespondences) {
+    // A registration that lost its surfaces, or jumped beyond what the window allows, is not
+    // trusted: hold the prediction and say so, rather than feed a wrong pose into the map.
+    const Eigen::Isometry3d jump = predicted.inverse() * icp.T_map_source;
+    const Eigen::Isometry3d motion = pose_.inverse() * icp.T_map_source;  // since the last sweep
+    const bool implausible = !icp.T_map_source.matrix().allFinite() ||
+                             jump.translation().norm() > 2.0 * config_.threshold.max_threshold_m ||
+                             Eigen::AngleAxisd(jump.rotation()).angle() > kMaxRotationJumpRad ||
+                             motion.translation().norm() > config_.max_speed_m_s * dt_s ||
+                             Eigen::AngleAxisd(motion.rotation()).angle() > config_.max_rate_rad_s * dt_s;
+    if (icp.correspondences < kMinCorrespondences || implausible) {
       result.status = core::PoseStatus::lost;
+      // Coast on the last trusted motion, bounded like a real vehicle's.
+      const bool sane_prediction = (pose_.inverse() * predicted).translation().norm() <= config_.max_speed_m_s * dt_s;
+      result.T_world_lidar = sane_prediction ? predicted : pose_;
     } else if (result.degenerate_axes != 0) {
       result.status = core::PoseStatus::degenerate;
     }
   }
 
-  last_delta_ = first_ ? Eigen::Isometry3d::Identity() : pose_.inverse() * result.T_world_lidar;
+  // A lost sweep keeps the last trusted motion for the next prediction.
+  if (result.status != core::PoseStatus::lost) {
+    last_delta_ = first_ ? Eigen::Isometry3d::Identity() : pose_.inverse() * result.T_world_lidar;
+  }
   pose_ = result.T_world_lidar;
   first_ = false;
 

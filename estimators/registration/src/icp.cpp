@@ -72,13 +72,14 @@ void accumulate(std::span<const Eigen::Vector3d> source, const VoxelMap& map, co
     const VoxelMap::Shape& s = map.shape(nn.voxel);
     if (s.planar) acc.add_constraint(p, s.normal);
     if (config.method == IcpMethod::point_to_plane) {
-      if (s.planar) {
-        const double r = s.normal.dot(d);
-        acc.add_plane(p, s.normal, r, robust_weight(config.kernel, std::abs(r), scale));
-        acc.sum_sq += r * r;
-        ++acc.n;
-        continue;
-      }
+      // Only planar voxels: a point-to-point fallback would let the lidar's own ring pattern,
+      // which moves with the sensor, pull the estimate towards zero motion along a wall.
+      if (!s.planar) continue;
+      const double r = s.normal.dot(d);
+      acc.add_plane(p, s.normal, r, robust_weight(config.kernel, std::abs(r), scale));
+      acc.sum_sq += r * r;
+      ++acc.n;
+      continue;
     }
     const double w = robust_weight(config.kernel, d.norm(), scale);
     acc.add_point(p, d, w * Eigen::Matrix3d::Identity());
@@ -120,6 +121,7 @@ IcpResult align(std::span<const Eigen::Vector3d> source, const VoxelMap& map, co
     Matrix6d H = acc.H;
     H.diagonal().array() += config.damping;
     Vector6d step = -H.ldlt().solve(acc.b);
+    if (!step.allFinite()) break;  // singular system: keep the last good estimate
     if (config.degeneracy_threshold > 0) {
       result.degeneracy = analyse_degeneracy(acc.constraint, acc.constraint_n, config.degeneracy_threshold);
       step = result.degeneracy.projection * step;  // Zhang et al. 2016: no motion along degenerate directions

@@ -24,11 +24,13 @@ VoxelMap::VoxelMap(const Config& config, std::size_t max_voxels)
       index_(max_voxels),
       records_(max_voxels),
       points_(max_voxels * static_cast<std::size_t>(config.max_points_per_voxel)),
-      shapes_(max_voxels) {}
+      shapes_(max_voxels),
+      shape_version_(max_voxels, 0) {}
 
 void VoxelMap::clear() noexcept {
   index_.clear();
   records_used_ = 0;
+  ++version_;
 }
 
 std::size_t VoxelMap::add(std::span<const Eigen::Vector3d> points) noexcept {
@@ -44,14 +46,14 @@ std::size_t VoxelMap::add(std::span<const Eigen::Vector3d> points) noexcept {
       }
       slot = static_cast<std::int32_t>(records_used_++);
       index_.insert(key, slot);
-      records_[static_cast<std::size_t>(slot)] = {key, 0, true};
+      records_[static_cast<std::size_t>(slot)] = {key, 0};
     }
     Record& r = records_[static_cast<std::size_t>(slot)];
     if (r.count < config_.max_points_per_voxel) {
       points_[static_cast<std::size_t>(slot) * per_voxel + static_cast<std::size_t>(r.count++)] = p;
-      r.shape_dirty = true;
     }
   }
+  ++version_;
   return dropped;
 }
 
@@ -69,12 +71,14 @@ void VoxelMap::evict_far_from(const Eigen::Vector3d& center) noexcept {
     if (kept != i) {
       records_[kept] = r;
       std::copy_n(&points_[i * per_voxel], r.count, &points_[kept * per_voxel]);
-      records_[kept].shape_dirty = true;
     }
     ++kept;
   }
   records_used_ = kept;
-  if (moved) rebuild_index();
+  if (moved) {
+    rebuild_index();
+    ++version_;
+  }
 }
 
 void VoxelMap::rebuild_index() noexcept {
@@ -125,23 +129,45 @@ bool VoxelMap::nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbou
 
 const VoxelMap::Shape& VoxelMap::shape(std::int32_t voxel) const noexcept {
   const auto v = static_cast<std::size_t>(voxel);
-  Record& r = const_cast<Record&>(records_[v]);  // the cache is logically const
   Shape& s = shapes_[v];
-  if (!r.shape_dirty) return s;
-  r.shape_dirty = false;
+  if (shape_version_[v] == version_) return s;
+  shape_version_[v] = version_;
   s = Shape{};
-  if (r.count < kMinShapePoints) return s;
-  const Eigen::Vector3d* pts = points_of(v);
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (int i = 0; i < r.count; ++i) mean += pts[i];
-  mean /= r.count;
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (int i = 0; i < r.count; ++i) cov += (pts[i] - mean) * (pts[i] - mean).transpose();
-  cov /= r.count - 1;
+  const Record& r = records_[v];
+  if (r.count == 0) return s;
+  const Eigen::Vector3d* own = points_of(v);
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  for (int i = 0; i < r.count; ++i) center += own[i];
+  center /= r.count;
+  // Moments of the neighbourhood's points within one voxel size of the centroid.
+  const double radius_sq = config_.voxel_m * config_.voxel_m;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
+  int n = 0;
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        const std::int32_t slot = index_.find(r.key + VoxelKey(dx, dy, dz));
+        if (slot == VoxelHashIndex::kNone) continue;
+        const Record& nr = records_[static_cast<std::size_t>(slot)];
+        const Eigen::Vector3d* pts = points_of(static_cast<std::size_t>(slot));
+        for (int i = 0; i < nr.count; ++i) {
+          const Eigen::Vector3d d = pts[i] - center;
+          if (d.squaredNorm() > radius_sq) continue;
+          sum += d;
+          sum_sq.noalias() += d * d.transpose();
+          ++n;
+        }
+      }
+    }
+  }
+  if (n < kMinShapePoints) return s;
+  const Eigen::Vector3d mean_d = sum / n;
+  const Eigen::Matrix3d cov = (sum_sq - n * mean_d * mean_d.transpose()) / (n - 1);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(cov);
   const Eigen::Vector3d ev = eig.eigenvalues().cwiseMax(0.0);  // ascending
-  s.mean = mean;
+  s.mean = center + mean_d;
   s.normal = eig.eigenvectors().col(0);
   s.planar = ev(0) < kPlanarRatio * ev(1);
   const double floor = std::max(ev(2) * kNdtMinEigenRatio, 1e-6);

@@ -86,7 +86,7 @@ int cmd_odometry(int argc, char** argv) {
   std::FILE* out = std::fopen(args.option("--output")->c_str(), "w");
   if (out == nullptr) return usage_error(*args.option("--output") + ": cannot create");
 
-  est::LidarOdometry odometry(config, {source_config.max_points, 400000});
+  est::LidarOdometry odometry(config, {source_config.max_points, est::LidarOdometry::Capacity{}.max_map_voxels});
   std::vector<double> ms;
   std::size_t degenerate = 0;
   const bool tty = isatty(STDERR_FILENO) != 0;

@@ -42,18 +42,22 @@ void parse(const YAML::Node& root, est::LidarOdometry::Config& c) {
   c.self_box_max_m = vector3(f.get("self_box_max_m", false), "self_box_max_m", c.self_box_max_m);
   c.voxel_m = f.number("voxel_m", 0.01, 100, c.voxel_m);
   c.max_points_per_voxel = static_cast<int>(f.count("max_points_per_voxel", 1, 1000, static_cast<std::size_t>(c.max_points_per_voxel)));
+  c.map_sample_m = f.number("map_sample_m", 0.005, 100, c.map_sample_m);
+  c.scan_sample_m = f.number("scan_sample_m", 0.005, 100, c.scan_sample_m);
   c.map_radius_m = f.number("map_radius_m", 1, 10000, c.map_radius_m);
   c.outlier_radius_m = f.number("outlier_radius_m", 0, 10, c.outlier_radius_m);
   c.outlier_min_neighbours = static_cast<int>(f.count("outlier_min_neighbours", 0, 1000, static_cast<std::size_t>(c.outlier_min_neighbours)));
   c.deskew = f.boolean("deskew", c.deskew);
+  c.max_speed_m_s = f.number("max_speed_m_s", 0.01, 1000, c.max_speed_m_s);
+  c.max_rate_rad_s = f.number("max_rate_rad_s", 0.01, 100, c.max_rate_rad_s);
   c.sweep_period_s = f.number("sweep_period_s", 0.001, 10, c.sweep_period_s);
   const std::string spin = f.one_of("spin", {"clockwise", "counter_clockwise"}, false,
                                     c.spin == est::SpinDirection::clockwise ? "clockwise" : "counter_clockwise");
   c.spin = spin == "clockwise" ? est::SpinDirection::clockwise : est::SpinDirection::counter_clockwise;
   c.threshold.initial_threshold_m = f.number("initial_threshold_m", 0.01, 100, c.threshold.initial_threshold_m);
   c.threshold.min_motion_m = f.number("min_motion_m", 0, 10, c.threshold.min_motion_m);
+  c.threshold.max_threshold_m = f.number("max_threshold_m", 0.01, 100, c.threshold.max_threshold_m);
   f.reject_unknown();
-  c.threshold.max_range_m = c.max_range_m;
   if (c.min_range_m >= c.max_range_m) Fields::fail_at("min_range_m", "must be below max_range_m");
 }
 

@@ -13,6 +13,10 @@ class AdaptiveThreshold {
     double initial_threshold_m = 2.0;  ///< before any motion has been seen
     double min_motion_m = 0.1;         ///< corrections smaller than this do not update sigma
     double max_range_m = 100.0;        ///< turns a rotation error into a distance at the far end
+    /// Upper bound: a rotation misprediction seen at max range must not open the window so far
+    /// that wrong surfaces match (in a 5 m roadway, nothing 1 m away is the same surface), which
+    /// would feed back into a larger misprediction.
+    double max_threshold_m = 1.0;
   };
   explicit AdaptiveThreshold(const Config& config) : config_(config) {}
 

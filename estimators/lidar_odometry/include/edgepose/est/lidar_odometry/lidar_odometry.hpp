@@ -29,16 +29,24 @@ class LidarOdometry {
     Mode mode = Mode::frame_to_map;
     IcpConfig icp;
     double min_range_m = 0.5;     ///< closer returns are the drone itself or rotor wash
-    double max_range_m = 60.0;
+    double max_range_m = 40.0;
     /// Box around the sensor to drop (the airframe), in the lidar frame; empty when min >= max.
     Eigen::Vector3d self_box_min_m = Eigen::Vector3d(-0.3, -0.3, -0.3);
     Eigen::Vector3d self_box_max_m = Eigen::Vector3d(0.3, 0.3, 0.3);
-    double voxel_m = 0.3;          ///< map voxel; sweeps are sampled at 0.5x (map) and 1.5x (registration)
-    int max_points_per_voxel = 20;
+    /// Map voxel: also the neighbourhood each surface normal is fitted to. Large voxels with many
+    /// points give unbiased normals; one sweep's ring lines alone do not.
+    double voxel_m = 1.0;
+    int max_points_per_voxel = 100;
+    double map_sample_m = 0.1;     ///< a sweep is thinned to one point per cell of this size for the map
+    double scan_sample_m = 0.3;    ///< and to this for registration (KISS-ICP samples twice too)
     double map_radius_m = 40.0;    ///< map voxels beyond this from the sensor are evicted
     double outlier_radius_m = 0.0; ///< > 0: drop points with fewer than outlier_min_neighbours within
     int outlier_min_neighbours = 2;
     bool deskew = true;
+    /// Physical limits of the vehicle: a registration implying more is rejected (status lost),
+    /// which stops a constant-velocity prediction from running away after a bad sweep.
+    double max_speed_m_s = 10.0;
+    double max_rate_rad_s = 3.0;
     double sweep_period_s = 0.1;   ///< for time-from-azimuth when a sweep carries no point times
     SpinDirection spin = SpinDirection::clockwise;
     AdaptiveThreshold::Config threshold;
@@ -47,7 +55,7 @@ class LidarOdometry {
   /// Sizes fixed at construction (from the board file's capacities).
   struct Capacity {
     std::size_t max_points = 131072;  ///< points per sweep; more are dropped and counted
-    std::size_t max_map_voxels = 200000;
+    std::size_t max_map_voxels = 30000;  ///< x max_points_per_voxel x 24 bytes of map
   };
 
   /// An external motion prior for the next sweep (IMU / attitude integration): the motion of

@@ -37,7 +37,9 @@ class VoxelMap {
   };
   bool nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbour& out) const noexcept;
 
-  /// Plane and distribution of a voxel's points (computed once per change of the voxel).
+  /// Plane and distribution around a voxel: of the points in it and its 26 neighbours within
+  /// one voxel size of its centroid. One voxel alone often holds a single lidar ring, a line
+  /// that has no normal. Cached until the map next changes.
   struct Shape {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< eigenvector of the smallest eigenvalue
@@ -58,7 +60,6 @@ class VoxelMap {
   struct Record {
     VoxelKey key;
     int count = 0;
-    bool shape_dirty = true;
   };
   void rebuild_index() noexcept;
   const Eigen::Vector3d* points_of(std::size_t record) const noexcept {
@@ -72,6 +73,8 @@ class VoxelMap {
   std::vector<Record> records_;
   std::vector<Eigen::Vector3d> points_;  // max_voxels * max_points_per_voxel
   mutable std::vector<Shape> shapes_;
+  mutable std::vector<std::uint32_t> shape_version_;  // map version each shape was computed at
+  std::uint32_t version_ = 1;                          // bumped by every change of the map
   std::size_t records_used_ = 0;
 };
 
