@@ -5,7 +5,7 @@ add_library(edgepose_runtime src/board_file.cpp src/backend_registry.cpp src/run
             src/json_line.cpp)
 add_library(edgepose::runtime ALIAS edgepose_runtime)
 target_include_directories(edgepose_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
-target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_replay edgepose::est_scan_centroid edgepose::est_lidar_odometry yaml-cpp)
+target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_replay edgepose::hal_lidar edgepose::est_scan_centroid edgepose::est_lidar_odometry yaml-cpp)
 edgepose_target_defaults(edgepose_runtime)
 
 # Which backends this binary has, for `edgepose version`.

@@ -4,6 +4,8 @@
 #include <array>
 #include <filesystem>
 
+#include "edgepose/hal/lidar/pcap_scan_source.hpp"
+#include "edgepose/hal/lidar/udp_scan_source.hpp"
 #include "edgepose/hal/replay/file_scan_source.hpp"
 #include "edgepose/hal/replay/pose_file_sink.hpp"
 
@@ -22,9 +24,9 @@ constexpr std::array<BackendInfo, 18> kBackends = {{
     {"replay-ply", BackendRole::scan, true, true, ""},
     {"replay-images", BackendRole::frame, true, true, ""},
     {"replay-rgbd", BackendRole::rgbd, true, true, ""},
-    {"velodyne-udp", BackendRole::scan, false, false, "the lidar HAL (issue 3)"},
-    {"ouster-udp", BackendRole::scan, false, false, "the lidar HAL (issue 3)"},
-    {"replay-pcap", BackendRole::scan, false, true, "the lidar HAL (issue 3)"},
+    {"velodyne-udp", BackendRole::scan, true, false, ""},
+    {"ouster-udp", BackendRole::scan, true, false, ""},
+    {"replay-pcap", BackendRole::scan, true, true, ""},
     {"aravis", BackendRole::frame, false, false, "the Aravis camera HAL (issue 5)"},
     {"libcamera", BackendRole::frame, false, false, "the camera HAL (issue 5)"},
     {"openni2", BackendRole::rgbd, false, false, "an RGB-D HAL (not scheduled)"},
@@ -63,6 +65,35 @@ std::string backend_names(BackendRole role) {
   return out;
 }
 
+hal::lidar::DecoderConfig lidar_decoder(const std::string& lidar, const std::string& meta) {
+  hal::lidar::DecoderConfig d;
+  d.model = lidar == "os1"      ? hal::lidar::LidarModel::ouster
+            : lidar == "hdl32e" ? hal::lidar::LidarModel::velodyne_hdl32e
+                                : hal::lidar::LidarModel::velodyne_vlp16;
+  d.ouster_metadata = meta;
+  return d;
+}
+
+core::Result<std::unique_ptr<hal::ScanSource>> make_lidar_source(const SourceSpec& spec, const Capacities& caps) {
+  hal::lidar::PacketSourceOptions options;
+  options.decoder = lidar_decoder(spec.backend == "ouster-udp" ? "os1" : spec.lidar, spec.meta);
+  options.max_points = caps.max_points;
+  options.buffers = caps.buffers;
+  if (spec.backend == "replay-pcap") {
+    hal::lidar::PcapScanSource::Config config;
+    static_cast<hal::lidar::PacketSourceOptions&>(config) = options;
+    config.path = spec.path;
+    config.passes = spec.loop ? 0 : 1;
+    if (spec.port != 0) config.port = static_cast<std::uint16_t>(spec.port);
+    return std::make_unique<hal::lidar::PcapScanSource>(std::move(config));
+  }
+  hal::lidar::UdpScanSource::Config config;
+  static_cast<hal::lidar::PacketSourceOptions&>(config) = options;
+  if (!spec.address.empty()) config.bind_address = spec.address;
+  if (spec.port != 0) config.port = static_cast<std::uint16_t>(spec.port);
+  return std::make_unique<hal::lidar::UdpScanSource>(std::move(config));
+}
+
 core::Result<std::unique_ptr<hal::ScanSource>> make_scan_source(const SourceSpec& spec, const Capacities& caps) {
   const BackendInfo* info = find_backend(spec.backend);
   if (info == nullptr || info->role != BackendRole::scan) {
@@ -70,6 +101,9 @@ core::Result<std::unique_ptr<hal::ScanSource>> make_scan_source(const SourceSpec
                            spec.name.c_str(), spec.backend.c_str()));
   }
   if (!info->built) return fail(not_built(*info));
+  if (spec.backend == "replay-pcap" || spec.backend == "velodyne-udp" || spec.backend == "ouster-udp") {
+    return make_lidar_source(spec, caps);
+  }
   hal::replay::FileScanSource::Config config;
   config.path = spec.path;
   config.format = hal::replay::parse_cloud_format(spec.backend.substr(std::string_view("replay-").size()));

@@ -8,6 +8,7 @@
 
 #include "board_file.hpp"
 #include "edgepose/hal/frame_source.hpp"
+#include "edgepose/hal/lidar/decoder_factory.hpp"
 #include "edgepose/hal/pose_sink.hpp"
 #include "edgepose/hal/rgbd_source.hpp"
 #include "edgepose/hal/scan_source.hpp"
@@ -31,6 +32,9 @@ std::string backend_names(BackendRole role);
 
 /// Builds the source a board names, sized by the board's capacities (not yet configured).
 /// Errors: unsupported (known backend not built in this binary), invalid_config (wrong role).
+/// A lidar packet decoder for `lidar` (vlp16 | hdl32e | os1, the latter with its metadata JSON).
+hal::lidar::DecoderConfig lidar_decoder(const std::string& lidar, const std::string& meta);
+core::Result<std::unique_ptr<hal::ScanSource>> make_lidar_source(const SourceSpec& spec, const Capacities& caps);
 core::Result<std::unique_ptr<hal::ScanSource>> make_scan_source(const SourceSpec& spec, const Capacities& caps);
 core::Result<std::unique_ptr<hal::PoseSink>> make_pose_sink(const OutputSpec& spec);
 

@@ -34,6 +34,8 @@ struct SourceSpec {
   int port = 0;
   std::string serial;
   std::string interface_name;
+  std::string lidar;  ///< lidar sources: vlp16 | hdl32e | os1
+  std::string meta;   ///< Ouster: sensor metadata JSON, resolved against the board file
 };
 
 struct EstimatorSpec {

@@ -11,6 +11,8 @@
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "edgepose/est/lidar_odometry/lidar_odometry.hpp"
+#include "backend_registry.hpp"
+#include "edgepose/hal/lidar/pcap_scan_source.hpp"
 #include "edgepose/hal/replay/file_scan_source.hpp"
 #include "json_line.hpp"
 #include "odometry_config.hpp"
@@ -20,8 +22,9 @@ namespace edgepose::tools {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: edgepose odometry --input PATH [--format kitti|pcd|ply] [--method icp-p2p|icp-p2l|ndt]\n"
-    "                         [--mode f2f|map] [--config odometry.yaml] --output poses.txt [--json]\n\n"
+    "usage: edgepose odometry --input PATH [--format kitti|pcd|ply|pcap] [--lidar vlp16|hdl32e|os1 --meta M.json]\n"
+    "                         [--method icp-p2p|icp-p2l|ndt] [--mode f2f|map] [--config odometry.yaml]\n"
+    "                         --output poses.txt [--json]\n\n"
     "Runs lidar odometry over a sequence (a folder of sweeps, or a KITTI sequence folder with velodyne/\n"
     "and times.txt) and writes one KITTI pose line per sweep (row-major 3x4, the first identity).\n"
     "Prints frames, median and p99 ms per sweep and the degenerate-frame count at the end (with --json\n"
@@ -55,9 +58,6 @@ int cmd_odometry(int argc, char** argv) {
   };
   if (!args.error().empty()) return usage_error(args.error());
   if (!args.option("--input") || !args.option("--output")) return usage_error("--input PATH and --output FILE are required");
-  if (args.option("--lidar") || args.option("--meta") || args.option("--format") == "pcap") {
-    return usage_error("pcap input (--format pcap, --lidar, --meta) needs the lidar packet HAL, not in this build yet");
-  }
 
   est::LidarOdometry::Config config;
   if (auto c = args.option("--config")) {
@@ -73,26 +73,48 @@ int cmd_odometry(int argc, char** argv) {
     config.mode = *m == "f2f" ? est::LidarOdometry::Mode::frame_to_frame : est::LidarOdometry::Mode::frame_to_map;
   }
 
-  hal::replay::FileScanSource::Config source_config;
-  source_config.path = *args.option("--input");
-  if (std::filesystem::is_directory(source_config.path + "/velodyne")) source_config.path += "/velodyne";  // KITTI layout
-  if (auto f = args.option("--format")) {
-    source_config.format = hal::replay::parse_cloud_format(*f);
-    if (!source_config.format) return usage_error("--format: expected kitti, pcd, ply or pcap, got '" + *f + "'");
+  const std::string input = *args.option("--input");
+  const bool pcap = args.option("--format") == "pcap" || input.ends_with(".pcap");
+  std::unique_ptr<hal::ScanSource> source;
+  std::size_t total = 0;  // sweeps to expect, for the progress bar (0: unknown)
+  constexpr std::size_t kMaxPoints = 131072;
+  if (pcap) {
+    const std::string lidar = args.option("--lidar").value_or("vlp16");
+    if (lidar != "vlp16" && lidar != "hdl32e" && lidar != "os1") return usage_error("--lidar: expected vlp16, hdl32e or os1, got '" + lidar + "'");
+    if (lidar == "os1" && !args.option("--meta")) return usage_error("--lidar os1 needs --meta SENSOR.json");
+    hal::lidar::PcapScanSource::Config pcap_config;
+    pcap_config.decoder = lidar_decoder(lidar, args.option("--meta").value_or(""));
+    pcap_config.path = input;
+    pcap_config.max_points = kMaxPoints;
+    source = std::make_unique<hal::lidar::PcapScanSource>(std::move(pcap_config));
+  } else {
+    hal::replay::FileScanSource::Config file_config;
+    file_config.path = input;
+    if (std::filesystem::is_directory(file_config.path + "/velodyne")) file_config.path += "/velodyne";  // KITTI layout
+    if (auto f = args.option("--format")) {
+      file_config.format = hal::replay::parse_cloud_format(*f);
+      if (!file_config.format) return usage_error("--format: expected kitti, pcd, ply or pcap, got '" + *f + "'");
+    }
+    file_config.max_points = kMaxPoints;
+    auto files = std::make_unique<hal::replay::FileScanSource>(std::move(file_config));
+    if (auto ok = files->configure(); !ok) return usage_error(std::string(ok.error().message()));
+    total = files->file_count();
+    source = std::move(files);
   }
-  hal::replay::FileScanSource source(source_config);
-  if (auto ok = source.configure(); !ok) return usage_error(std::string(ok.error().message()));
+  if (source->state() == hal::LifecycleState::unconfigured) {
+    if (auto ok = source->configure(); !ok) return usage_error(std::string(ok.error().message()));
+  }
 
   std::FILE* out = std::fopen(args.option("--output")->c_str(), "w");
   if (out == nullptr) return usage_error(*args.option("--output") + ": cannot create");
 
-  est::LidarOdometry odometry(config, {source_config.max_points, est::LidarOdometry::Capacity{}.max_map_voxels});
+  est::LidarOdometry odometry(config, {kMaxPoints, est::LidarOdometry::Capacity{}.max_map_voxels});
   std::vector<double> ms;
   std::size_t degenerate = 0;
   const bool tty = isatty(STDERR_FILENO) != 0;
-  (void)source.start();
+  (void)source->start();
   for (;;) {
-    auto scan = source.acquire(0);
+    auto scan = source->acquire(std::int64_t{1} * 1'000'000'000);
     if (!scan) {
       if (scan.error().code == core::Errc::end_of_stream) break;
       std::fclose(out);
@@ -102,12 +124,12 @@ int cmd_odometry(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto result = odometry.update(scan->view);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    (void)source.release(*scan);
+    (void)source->release(*scan);
     if (result.status == core::PoseStatus::degenerate) ++degenerate;
     const Eigen::Matrix4d T = result.T_world_lidar.matrix();
     std::fprintf(out, "%.9e %.9e %.9e %.9e %.9e %.9e %.9e %.9e %.9e %.9e %.9e %.9e\n", T(0, 0), T(0, 1), T(0, 2), T(0, 3),
                  T(1, 0), T(1, 1), T(1, 2), T(1, 3), T(2, 0), T(2, 1), T(2, 2), T(2, 3));
-    if (tty) progress(ms.size(), source.file_count(), ms.back());
+    if (tty) progress(ms.size(), total, ms.back());
   }
   std::fclose(out);
   if (tty) std::fputc('\n', stderr);
