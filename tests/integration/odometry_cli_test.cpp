@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: Apache-2.0
+// The lidar-odometry commands end to end: tunnel-sim -> odometry -> eval-traj, pcap input,
+// and their one-line errors.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "cli_process.hpp"
+#include "test_files.hpp"
+
+namespace edgepose::test {
+namespace {
+
+int lines(const std::string& path) { return line_count(read_bytes(path)); }
+
+TEST(OdometryCli, SimulatedSequenceRoundTrip) {
+  const std::string dir = scratch_dir("odometry-cli");
+  const CliResult sim = run_cli({"tunnel-sim", "--preset", "features", "--sweeps", "8", "--out", dir + "/seq"}, 60000);
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  EXPECT_EQ(lines(dir + "/seq/poses.txt"), 8);
+  const CliResult odo = run_cli({"odometry", "--input", dir + "/seq", "--output", dir + "/est.txt", "--json"}, 60000);
+  ASSERT_EQ(odo.exit_code, 0) << odo.err;
+  EXPECT_NE(odo.out.find("\"frames\": 8"), std::string::npos) << odo.out;
+  EXPECT_NE(odo.out.find("\"ms_p99\": "), std::string::npos);
+  EXPECT_EQ(lines(dir + "/est.txt"), 8) << "one pose line per sweep";
+  EXPECT_EQ(read_bytes(dir + "/est.txt").rfind("1.000000000e+00 0.000000000e+00 0.000000000e+00 0.000000000e+00", 0), 0U)
+      << "the first line is identity";
+  const CliResult eval = run_cli({"eval-traj", "--estimate", dir + "/est.txt", "--ground-truth", dir + "/seq/poses.txt", "--json"});
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  EXPECT_NE(eval.out.find("\"ate_rmse_aligned_m\": "), std::string::npos) << eval.out;
+}
+
+TEST(OdometryCli, RealVelodyneAndOusterCaptures) {
+  const std::string dir = scratch_dir("odometry-pcap");
+  const CliResult vlp = run_cli({"odometry", "--input", shared_data("lidar_pcap/velodyne_vlp16.pcap"), "--output",
+                                 dir + "/vlp.txt", "--json"}, 60000);
+  ASSERT_EQ(vlp.exit_code, 0) << vlp.err;
+  EXPECT_NE(vlp.out.find("\"frames\": 2"), std::string::npos) << vlp.out;  // ~1.1 revolutions cut at 0 deg
+  const CliResult os1 = run_cli({"odometry", "--input", shared_data("lidar_pcap/ouster_os1_64_legacy.pcap"), "--lidar", "os1",
+                                 "--meta", shared_data("lidar_pcap/ouster_os1_64_legacy.json"), "--output", dir + "/os1.txt", "--json"},
+                                60000);
+  ASSERT_EQ(os1.exit_code, 0) << os1.err;
+  EXPECT_NE(os1.out.find("\"frames\": 3"), std::string::npos) << os1.out;
+}
+
+TEST(OdometryCli, BadInputsAreOneLineUsageErrors) {
+  const std::string dir = scratch_dir("odometry-bad");
+  auto one_line = [](const CliResult& r, const std::string& mention) {
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(line_count(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find(mention), std::string::npos) << r.err;
+  };
+  one_line(run_cli({"odometry", "--input", dir + "/none", "--output", dir + "/o.txt"}), dir + "/none");
+  one_line(run_cli({"odometry", "--input", dir, "--output", dir + "/o.txt", "--method", "magic"}), "--method");
+  write_bytes(dir + "/c.yaml", "voxel_m: -1\n");
+  one_line(run_cli({"odometry", "--input", dir, "--output", dir + "/o.txt", "--config", dir + "/c.yaml"}), "c.yaml: voxel_m");
+  one_line(run_cli({"odometry", "--input", shared_data("lidar_pcap/velodyne_vlp16.pcap"), "--lidar", "os1", "--output", dir + "/o.txt"}),
+           "--meta");
+  write_bytes(dir + "/e.txt", "1 0 0 0 0 1 0 0 0 0 1\n");
+  one_line(run_cli({"eval-traj", "--estimate", dir + "/e.txt", "--ground-truth", dir + "/e.txt"}), "e.txt:1: value 12 of 12");
+  one_line(run_cli({"tunnel-sim", "--preset", "cave", "--out", dir}), "--preset");
+}
+
+}  // namespace
+}  // namespace edgepose::test
