@@ -20,6 +20,8 @@ sources:
     backend: ouster-udp
     address: 169.254.10.2
     port: 7502
+    lidar: os1
+    meta: /etc/edgepose/os1-32-metadata.json   # fetched from the sensor at install (its HTTP API)
 estimator:
   kind: scan-centroid
   input: lidar

@@ -99,8 +99,17 @@ TEST(Cli, AMissingReplayFolderIsAOneLineConfigureError) {
 }
 
 TEST(Cli, ABoardForHardwareThisBinaryLacksSaysWhatIsMissing) {
-  const CliResult r = run_cli({"run", "--board", board("jetson-orin-nano")});
-  expect_one_line_error(r, "backend 'velodyne-udp' is not built into this binary");
+  const std::string dir = scratch_dir("cli-not-built");
+  std::string yaml = read_bytes(board("host-sim"));
+  yaml.replace(yaml.find("path: data/scans"), 16, "path: " + std::string(EDGEPOSE_SOURCE_DIR) + "/boards/host-sim/data/scans");
+  yaml.replace(yaml.find("  - kind: pose-file"), std::string("  - kind: pose-file").size(), "  - kind: modbus-tcp\n    address: 127.0.0.1\n  - kind: pose-file");
+  write_bytes(dir + "/board.yaml", yaml);
+  expect_one_line_error(run_cli({"run", "--board", dir + "/board.yaml"}, 30000, -1, dir), "backend 'modbus-tcp' is not built into this binary");
+}
+
+TEST(Cli, ALidarThatCannotBindIsAOneLineConfigureError) {
+  // The Orin board's VLP-16 listens on 192.168.2.10, an address this machine does not have.
+  expect_one_line_error(run_cli({"run", "--board", board("jetson-orin-nano")}), "source 'lidar'");
 }
 
 // Truncated or garbled point-cloud files, each format: one line naming the file, exit 2.

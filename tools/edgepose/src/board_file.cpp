@@ -48,7 +48,7 @@ SourceSpec parse_source(const std::string& name, const YAML::Node& node, const s
   s.port = static_cast<int>(f.count("port", 0, 65535, 0));
   s.serial = f.string("serial", false);
   s.interface_name = f.string("interface", false);
-  s.lidar = f.one_of("lidar", {"vlp16", "hdl32e", "os1"}, false, "vlp16");
+  s.lidar = f.one_of("lidar", {"vlp16", "hdl32e", "os1"}, false, s.backend == "ouster-udp" ? "os1" : "vlp16");
   s.meta = resolve(board_file, f.string("meta", false));
   f.reject_unknown();
   if (s.lidar == "os1" && s.meta.empty()) Fields::fail_at(f.key("meta"), "missing (an os1 needs its metadata JSON)");
