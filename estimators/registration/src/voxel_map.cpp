@@ -12,6 +12,10 @@ constexpr int kMinShapePoints = 5;
 // A voxel is planar when its smallest spread is well below the middle one (Pauly et al. 2002
 // surface variation); then its normal is trusted for point-to-plane residuals.
 constexpr double kPlanarRatio = 0.1;
+// ...and when the points spread in two directions, not along one curve: a single lidar ring on
+// a curved roof lies in a plane tilted to the surface, and that wrong normal moves with the
+// sensor, pulling the registration towards zero rotation.
+constexpr double kMinSpreadRatio = 0.05;
 // NDT covariances are regularised so the smallest eigenvalue is at least this fraction of the
 // largest (Magnusson 2009, Sec. 6.2), keeping a flat cell's information finite.
 constexpr double kNdtMinEigenRatio = 0.01;
@@ -169,7 +173,7 @@ const VoxelMap::Shape& VoxelMap::shape(std::int32_t voxel) const noexcept {
   const Eigen::Vector3d ev = eig.eigenvalues().cwiseMax(0.0);  // ascending
   s.mean = center + mean_d;
   s.normal = eig.eigenvectors().col(0);
-  s.planar = ev(0) < kPlanarRatio * ev(1);
+  s.planar = ev(0) < kPlanarRatio * ev(1) && ev(1) > kMinSpreadRatio * ev(2);
   const double floor = std::max(ev(2) * kNdtMinEigenRatio, 1e-6);
   s.information = eig.eigenvectors() * ev.cwiseMax(floor).cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
   s.valid = true;
