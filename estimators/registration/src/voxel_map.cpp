@@ -144,7 +144,8 @@ const VoxelMap::Shape& VoxelMap::shape(std::int32_t voxel) const noexcept {
   for (int i = 0; i < r.count; ++i) center += own[i];
   center /= r.count;
   // Moments of the neighbourhood's points within one voxel size of the centroid.
-  const double radius_sq = config_.voxel_m * config_.voxel_m;
+  const double radius = config_.normal_radius_m > 0 ? std::min(config_.normal_radius_m, config_.voxel_m) : config_.voxel_m;
+  const double radius_sq = radius * radius;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
   int n = 0;

@@ -42,6 +42,7 @@ void parse(const YAML::Node& root, est::LidarOdometry::Config& c) {
   c.self_box_max_m = vector3(f.get("self_box_max_m", false), "self_box_max_m", c.self_box_max_m);
   c.voxel_m = f.number("voxel_m", 0.01, 100, c.voxel_m);
   c.max_points_per_voxel = static_cast<int>(f.count("max_points_per_voxel", 1, 1000, static_cast<std::size_t>(c.max_points_per_voxel)));
+  c.normal_radius_m = f.number("normal_radius_m", 0, 100, c.normal_radius_m);
   c.map_sample_m = f.number("map_sample_m", 0.005, 100, c.map_sample_m);
   c.scan_sample_m = f.number("scan_sample_m", 0.005, 100, c.scan_sample_m);
   c.map_radius_m = f.number("map_radius_m", 1, 10000, c.map_radius_m);

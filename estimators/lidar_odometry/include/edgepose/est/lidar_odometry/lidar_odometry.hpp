@@ -37,6 +37,7 @@ class LidarOdometry {
     /// points give unbiased normals; one sweep's ring lines alone do not.
     double voxel_m = 1.0;
     int max_points_per_voxel = 100;
+    double normal_radius_m = 0.0;  ///< plane-fit radius (0: voxel_m); smaller suits curved roofs if two rings fit
     double map_sample_m = 0.1;     ///< a sweep is thinned to one point per cell of this size for the map
     double scan_sample_m = 0.3;    ///< and to this for registration (KISS-ICP samples twice too)
     double map_radius_m = 40.0;    ///< map voxels beyond this from the sensor are evicted

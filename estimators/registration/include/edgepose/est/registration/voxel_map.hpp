@@ -18,6 +18,7 @@ class VoxelMap {
     double voxel_m = 0.5;             ///< map cell size
     int max_points_per_voxel = 20;    ///< later points in a full voxel are ignored
     double max_distance_m = 60.0;     ///< voxels farther than this from the sensor are evicted
+    double normal_radius_m = 0.0;     ///< neighbourhood of a voxel's plane fit; 0: one voxel size
   };
   /// Room for `max_voxels` voxels. Allocates once.
   VoxelMap(const Config& config, std::size_t max_voxels);
@@ -38,7 +39,7 @@ class VoxelMap {
   bool nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbour& out) const noexcept;
 
   /// Plane and distribution around a voxel: of the points in it and its 26 neighbours within
-  /// one voxel size of its centroid. One voxel alone often holds a single lidar ring, a line
+  /// normal_radius_m (at most one voxel size) of its centroid. One voxel alone often holds a single lidar ring, a line
   /// that has no normal. Cached until the map next changes.
   struct Shape {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
