@@ -40,3 +40,9 @@ endif()
 add_subdirectory(integration)
 include(tunnel_sim_tests.cmake)
 include(lidar_tests.cmake)
+
+# Peer benchmarks stay out of the default run (they need PCL, and speed is not a unit test).
+option(EDGEPOSE_BUILD_BENCHMARKS "Build the peer benchmarks (label bench; needs libpcl-dev)" OFF)
+if(EDGEPOSE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
