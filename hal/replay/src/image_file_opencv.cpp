@@ -3,8 +3,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "edgepose/hal/replay/image_file.hpp"
-#include "edgepose/hal/replay/pnm_image.hpp"
+#include "pnm_image_file.hpp"
 
 namespace edgepose::hal::replay {
 
@@ -12,24 +11,14 @@ using core::Errc;
 using core::fail;
 using core::make_error;
 
-namespace {
-bool is_pnm(std::span<const std::byte> bytes) {
-  return bytes.size() >= 2 && static_cast<char>(bytes[0]) == 'P' &&
-         (static_cast<char>(bytes[1]) == '5' || static_cast<char>(bytes[1]) == '6');
-}
-}  // namespace
-
 bool image_codecs_available() noexcept { return true; }
 
 core::Result<ImageFileInfo> decode_image(std::span<const std::byte> bytes, std::span<std::byte> out,
                                          const char* path) noexcept {
-  if (is_pnm(bytes)) {
-    auto info = out.empty() ? parse_pnm_header(bytes, path) : decode_pnm(bytes, out, path);
-    if (!info) return fail(info.error());
-    return ImageFileInfo{info->width, info->height, info->format, info->stride_bytes};
-  }
+  if (looks_like_pnm(bytes)) return decode_pnm_file(bytes, out, path);
   try {
     // allocation boundary: OpenCV's decoders allocate internally (row buffers, the decoded Mat).
+    // cv::Mat wraps non-const memory; imdecode only reads it.
     const cv::Mat encoded(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<std::byte*>(bytes.data()));
     const cv::Mat decoded = cv::imdecode(encoded, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
     if (decoded.empty()) return fail(make_error(Errc::corrupt_data, "image_file", "%s: not a decodable image", path));

@@ -85,7 +85,8 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
                  tty ? "\r" : "", board_.name.c_str(), static_cast<unsigned long long>(summary.frames),
                  s > 0 ? static_cast<double>(summary.frames) / s : 0.0, core::to_string(last.status).data(),
                  static_cast<unsigned long long>(last.sequence), static_cast<double>(last.latency_ns) / 1e6,
-                 static_cast<unsigned long long>(summary.corrupt), static_cast<unsigned long long>(summary.timeouts),
+                 static_cast<unsigned long long>(source_->stats().corrupt),
+                 static_cast<unsigned long long>(source_->stats().timeouts),
                  static_cast<unsigned long long>(summary.sink_failures), tty ? "   " : "\n");
     std::fflush(status);
   };
@@ -115,7 +116,6 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
       char line[256];
       switch (e.code) {
         case Errc::timeout:
-          ++summary.timeouts;
           last = status_only(core::PoseStatus::lost);  // no fresh data: say so, never repeat a pose
           publish(last, summary);
           break;
@@ -125,7 +125,7 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
         case Errc::overflow:
         case Errc::unsupported:
         case Errc::io_error:
-          ++summary.corrupt;  // one bad sample: report it on one line and go on
+          // One bad sample (counted by the source): report it on one line and go on.
           if (status != nullptr) std::fprintf(status, "%swarning: skipped %s\n", tty ? "\n" : "", core::format_error(e, line, sizeof line).data());
           break;
         case Errc::disconnected:
