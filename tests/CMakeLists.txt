@@ -40,6 +40,11 @@ endif()
 add_subdirectory(integration)
 include(tunnel_sim_tests.cmake)
 include(lidar_tests.cmake)
+include(codec_tests.cmake)
+# Robot-cell areas, each with its own list when present.
+foreach(area modbus can mavlink)
+  include(${area}_tests.cmake OPTIONAL)
+endforeach()
 
 # Peer benchmarks stay out of the default run (they need PCL, and speed is not a unit test).
 option(EDGEPOSE_BUILD_BENCHMARKS "Build the peer benchmarks (label bench; needs libpcl-dev)" OFF)
