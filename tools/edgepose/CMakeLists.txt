@@ -2,10 +2,10 @@
 # The runtime (board files, backend registry, runner) as a library the tests link, and the CLI.
 add_library(edgepose_runtime src/board_file.cpp src/backend_registry.cpp src/runner.cpp src/cli_args.cpp
             src/odometry_config.cpp src/trajectory_metrics.cpp src/scan_estimator.cpp
-            src/json_line.cpp)
+            src/json_line.cpp src/modbus_cell_sink.cpp)
 add_library(edgepose::runtime ALIAS edgepose_runtime)
 target_include_directories(edgepose_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
-target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_replay edgepose::hal_lidar edgepose::est_scan_centroid edgepose::est_lidar_odometry yaml-cpp)
+target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_replay edgepose::hal_lidar edgepose::est_scan_centroid edgepose::est_lidar_odometry edgepose::hal_codec yaml-cpp)
 edgepose_target_defaults(edgepose_runtime)
 
 # Which backends this binary has, for `edgepose version`.
