@@ -115,7 +115,7 @@ core::Result<std::unique_ptr<hal::ScanSource>> make_scan_source(const SourceSpec
   return std::make_unique<hal::replay::FileScanSource>(std::move(config));
 }
 
-core::Result<std::unique_ptr<hal::PoseSink>> make_pose_sink(const OutputSpec& spec) {
+core::Result<std::unique_ptr<hal::PoseSink>> make_pose_sink(const OutputSpec& spec, const hal::Clock& /*clock*/) {
   const BackendInfo* info = find_backend(spec.kind);
   if (info == nullptr || info->role != BackendRole::sink) {
     return fail(make_error(Errc::invalid_config, "runner", "output '%s' is not a pose sink", spec.kind.c_str()));

@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "board_file.hpp"
+#include "edgepose/hal/clock.hpp"
 #include "edgepose/hal/frame_source.hpp"
 #include "edgepose/hal/lidar/decoder_factory.hpp"
 #include "edgepose/hal/pose_sink.hpp"
@@ -36,6 +37,7 @@ std::string backend_names(BackendRole role);
 hal::lidar::DecoderConfig lidar_decoder(const std::string& lidar, const std::string& meta);
 core::Result<std::unique_ptr<hal::ScanSource>> make_lidar_source(const SourceSpec& spec, const Capacities& caps);
 core::Result<std::unique_ptr<hal::ScanSource>> make_scan_source(const SourceSpec& spec, const Capacities& caps);
-core::Result<std::unique_ptr<hal::PoseSink>> make_pose_sink(const OutputSpec& spec);
+/// Builds the sink an output names (not yet configured); `clock` drives handshake timeouts.
+core::Result<std::unique_ptr<hal::PoseSink>> make_pose_sink(const OutputSpec& spec, const hal::Clock& clock);
 
 }  // namespace edgepose::tools

@@ -58,6 +58,35 @@ SourceSpec parse_source(const std::string& name, const YAML::Node& node, const s
   return s;
 }
 
+codec::RegisterMapConfig parse_register_map(const YAML::Node& node, const std::string& where) {
+  Fields f(node, where);
+  codec::RegisterMapConfig m;
+  m.base_address = static_cast<std::uint16_t>(f.count("base_address", 0, 65535 - 64, 0));
+  m.pose.rotation = *core::parse_rotation_convention(
+      f.one_of("rotation", {"quaternion_wxyz", "rotation_vector", "fixed_xyz", "intrinsic_zyx", "intrinsic_zyz"}, false,
+               "quaternion_wxyz"));
+  m.pose.length = *codec::parse_length_unit(f.one_of("length_unit", {"m", "mm"}, false, "mm"));
+  m.pose.angle = *codec::parse_angle_unit(f.one_of("angle_unit", {"rad", "deg"}, false, "deg"));
+  m.format = *codec::parse_number_format(f.one_of("number_format", {"float32", "int32", "int16"}, false, "float32"));
+  m.word_order = *codec::parse_word_order(f.one_of("word_order", {"abcd", "cdab", "badc", "dcba"}, false, "abcd"));
+  m.position_decimals = static_cast<std::uint8_t>(f.count("position_decimals", 0, 7, 0));
+  m.rotation_decimals = static_cast<std::uint8_t>(f.count("rotation_decimals", 0, 7, 0));
+  f.reject_unknown();
+  if (m.format == codec::NumberFormat::float32 && (m.position_decimals != 0 || m.rotation_decimals != 0)) {
+    Fields::fail_at(f.key("number_format"), "decimals apply to int32/int16 only; float32 carries them itself");
+  }
+  return m;
+}
+
+void parse_handshake(const YAML::Node& node, const std::string& where, ModbusCellConfig& c) {
+  Fields f(node, where);
+  c.triggered = f.one_of("mode", {"continuous", "triggered"}, false, "continuous") == "triggered";
+  c.trigger_timeout_ms = static_cast<int>(f.count("trigger_timeout_ms", 1, 600000, 2000));
+  c.max_pose_age_ms = static_cast<int>(f.count("max_pose_age_ms", 1, 600000, 500));
+  c.peer_heartbeat_timeout_ms = static_cast<int>(f.count("peer_heartbeat_timeout_ms", 0, 600000, 0));
+  f.reject_unknown();
+}
+
 OutputSpec parse_output(std::size_t index, const YAML::Node& node) {
   Fields f(node, "outputs[" + std::to_string(index) + "]");
   OutputSpec o;
@@ -72,7 +101,16 @@ OutputSpec parse_output(std::size_t index, const YAML::Node& node) {
   o.port = static_cast<int>(f.count("port", 0, 65535, 0));
   o.unit_id = static_cast<int>(f.count("unit_id", 0, 247, 1));
   o.interface_name = f.string("interface", false);
+  o.device = f.string("device", false);
+  o.baud = static_cast<int>(f.count("baud", 300, 4000000, 19200));
+  const std::string parity = f.one_of("parity", {"none", "even", "odd"}, false, "even");
+  o.parity = parity == "none" ? 'N' : parity == "even" ? 'E' : 'O';
+  o.max_clients = static_cast<int>(f.count("max_clients", 1, 32, 4));
+  if (const YAML::Node n = f.get("register_map", false)) o.modbus.map = parse_register_map(n, f.key("register_map"));
+  if (const YAML::Node n = f.get("handshake", false)) parse_handshake(n, f.key("handshake"), o.modbus);
   f.reject_unknown();
+  if (o.kind == "modbus-rtu" && o.device.empty()) Fields::fail_at(f.key("device"), "missing (modbus-rtu needs a serial device)");
+  if (o.kind == "modbus-client" && o.address.empty()) Fields::fail_at(f.key("address"), "missing (the PLC's address)");
   if (info->needs_path && o.path.empty()) Fields::fail_at(f.key("path"), "missing (output " + o.kind + " writes a file)");
   return o;
 }
@@ -136,7 +174,12 @@ Board parse_board(const YAML::Node& root, const std::string& file) {
     b.runner.status_period_ms = static_cast<int>(f.count("status_period_ms", 10, 60000, 1000));
     b.runner.acquire_timeout_ms = static_cast<int>(f.count("acquire_timeout_ms", 1, 60000, 500));
     b.runner.max_frames = f.count("max_frames", 0, std::size_t{1} << 40, 0);
+    b.runner.watchdog_ms = static_cast<int>(f.count("watchdog_ms", 10, 600000, 2000));
     f.reject_unknown();
+    if (b.runner.watchdog_ms <= b.runner.acquire_timeout_ms) {
+      Fields::fail_at("runner.watchdog_ms", "must exceed runner.acquire_timeout_ms (" +
+                                                std::to_string(b.runner.acquire_timeout_ms) + "): a timed-out acquire is not a stall");
+    }
   }
   top.reject_unknown();
   return b;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "edgepose/core/result.hpp"
+#include "modbus_cell_sink.hpp"
 
 namespace edgepose::tools {
 
@@ -46,18 +47,24 @@ struct EstimatorSpec {
 };
 
 struct OutputSpec {
-  std::string kind;    ///< "pose-file", "modbus-tcp", "socketcan", "mavlink-udp", ...
+  std::string kind;    ///< "pose-file", "modbus-tcp", "modbus-rtu", "modbus-client", "socketcan", ...
   std::string path;    ///< pose-file: resolved against the working directory
   std::string format;  ///< pose-file: csv | kitti
-  std::string address;
+  std::string address; ///< modbus-tcp: bind address; modbus-client: the PLC's address
   int port = 0;
   int unit_id = 1;
   std::string interface_name;
+  std::string device;  ///< serial outputs: /dev/ttyS1, a pty
+  int baud = 19200;
+  char parity = 'E';   ///< 'N' | 'E' | 'O'
+  int max_clients = 4; ///< modbus-tcp
+  ModbusCellConfig modbus;  ///< modbus-*: register map and handshake
 };
 
 struct RunnerSpec {
   int status_period_ms = 1000;
   int acquire_timeout_ms = 500;
+  int watchdog_ms = 2000;      ///< a source or estimator stalled this long publishes lost/fault
   std::size_t max_frames = 0;  ///< 0: until the source ends or a signal
 };
 

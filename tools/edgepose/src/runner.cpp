@@ -3,6 +3,8 @@
 
 #include <unistd.h>
 
+#include <thread>
+
 #include "backend_registry.hpp"
 #include "edgepose/core/time.hpp"
 
@@ -38,30 +40,57 @@ core::Result<std::unique_ptr<Runner>> Runner::build(const Board& board) {
   runner->estimator_ = std::move(*estimator);
   if (auto ok = runner->source_->configure(); !ok) return fail(named("source", input.name, ok.error()));
   for (const OutputSpec& out : board.outputs) {
-    auto sink = make_pose_sink(out);
+    auto sink = make_pose_sink(out, runner->clock_);
     if (!sink) return fail(named("output", out.kind, sink.error()));
     if (auto ok = (*sink)->configure(); !ok) return fail(named("output", out.kind, ok.error()));
+    if (auto* cell = dynamic_cast<ModbusCellSink*>(sink->get())) runner->cells_.push_back(cell);
     runner->sinks_.push_back(std::move(*sink));
   }
   return runner;
 }
 
-void Runner::publish(const core::PoseMsg& pose, RunSummary& summary) noexcept {
+std::uint64_t Runner::publish(const core::PoseMsg& pose) noexcept {
+  std::lock_guard lock(sinks_mutex_);
+  std::uint64_t failures = 0;
   for (auto& sink : sinks_) {
-    if (!sink->publish(pose)) ++summary.sink_failures;
+    if (!sink->publish(pose)) ++failures;
   }
-  ++summary.published;
-  if (pose.usable()) ++summary.usable;
+  if (pose.usable()) last_frames_ = pose;
+  return failures;
 }
 
-core::PoseMsg Runner::status_only(core::PoseStatus status) noexcept {
+std::uint64_t Runner::publish_status(core::PoseStatus status) noexcept {
   core::PoseMsg pose;
-  pose.parent = last_frames_.parent;  // same frames as the poses it stands in for
-  pose.child = last_frames_.child;
+  {
+    std::lock_guard lock(sinks_mutex_);
+    pose.parent = last_frames_.parent;  // same frames as the poses it stands in for
+    pose.child = last_frames_.child;
+    pose.sequence = sequence_++;
+  }
   pose.status = status;
-  pose.sequence = sequence_++;
-  pose.t_capture_ns = core::monotonic_now_ns();
-  return pose;
+  pose.t_capture_ns = clock_.now_ns();
+  return publish(pose);
+}
+
+void Runner::mark_progress(Phase phase) noexcept {
+  phase_.store(phase);
+  progress_ns_.store(clock_.now_ns());
+}
+
+void Runner::serve(const std::atomic<bool>& done) noexcept {
+  constexpr std::int64_t kPollNs = 2 * core::kNsPerMs;
+  const std::int64_t watchdog_ns = std::int64_t{board_.runner.watchdog_ms} * core::kNsPerMs;
+  std::int64_t tripped_at = 0;  // progress stamp of the stall already reported
+  while (!done.load()) {
+    for (ModbusCellSink* cell : cells_) (void)cell->service(kPollNs);  // errors are the link's counters
+    if (cells_.empty()) clock_.sleep_until_ns(clock_.now_ns() + kPollNs);
+    const std::int64_t progress = progress_ns_.load();
+    if (progress != tripped_at && clock_.now_ns() - progress > watchdog_ns) {
+      tripped_at = progress;
+      watchdog_trips_.fetch_add(1);
+      (void)publish_status(phase_.load() == Phase::estimating ? core::PoseStatus::fault : core::PoseStatus::lost);
+    }
+  }
 }
 
 core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t max_frames, std::FILE* status) {
@@ -71,24 +100,54 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
 
   RunSummary summary;
   const bool tty = status != nullptr && isatty(fileno(status));
-  const std::int64_t t0 = core::monotonic_now_ns();
+  const std::int64_t t0 = clock_.now_ns();
   const std::int64_t timeout_ns = std::int64_t{board_.runner.acquire_timeout_ms} * core::kNsPerMs;
   const std::int64_t period_ns = std::int64_t{board_.runner.status_period_ms} * core::kNsPerMs;
   std::int64_t next_status = t0 + period_ns;
-  core::PoseMsg last;
+  core::PoseStatus last_status = core::PoseStatus::lost;
+  std::uint64_t last_sequence = 0;
+  std::int64_t last_latency_ns = 0;
 
   auto print_status = [&](std::int64_t now) {
     if (status == nullptr) return;
     const double s = static_cast<double>(now - t0) / 1e9;
     std::fprintf(status, "%s%s: %llu frames, %.1f Hz, last %s seq %llu, latency %.2f ms, corrupt %llu, timeouts %llu, "
-                         "sink errors %llu%s",
+                         "sink errors %llu, watchdog %llu%s",
                  tty ? "\r" : "", board_.name.c_str(), static_cast<unsigned long long>(summary.frames),
-                 s > 0 ? static_cast<double>(summary.frames) / s : 0.0, core::to_string(last.status).data(),
-                 static_cast<unsigned long long>(last.sequence), static_cast<double>(last.latency_ns) / 1e6,
+                 s > 0 ? static_cast<double>(summary.frames) / s : 0.0, core::to_string(last_status).data(),
+                 static_cast<unsigned long long>(last_sequence), static_cast<double>(last_latency_ns) / 1e6,
                  static_cast<unsigned long long>(source_->stats().corrupt),
                  static_cast<unsigned long long>(source_->stats().timeouts),
-                 static_cast<unsigned long long>(summary.sink_failures), tty ? "   " : "\n");
+                 static_cast<unsigned long long>(summary.sink_failures),
+                 static_cast<unsigned long long>(watchdog_trips_.load()), tty ? "   " : "\n");
     std::fflush(status);
+  };
+  auto publish_counted = [&](const core::PoseMsg& pose) {
+    summary.sink_failures += publish(pose);
+    ++summary.published;
+    if (pose.usable()) ++summary.usable;
+  };
+  auto status_counted = [&](core::PoseStatus s) {
+    summary.sink_failures += publish_status(s);
+    ++summary.published;
+    last_status = s;
+  };
+  auto update_health = [&] {
+    const codec::CellHealth health{static_cast<std::uint32_t>(summary.frames),
+                                   static_cast<std::uint32_t>(source_->stats().timeouts),
+                                   static_cast<std::uint32_t>(source_->stats().corrupt),
+                                   static_cast<std::uint32_t>(watchdog_trips_.load())};
+    for (ModbusCellSink* cell : cells_) cell->set_health(health);
+  };
+
+  mark_progress(Phase::acquiring);
+  std::atomic<bool> serving_done{false};
+  std::thread service([this, &serving_done] { serve(serving_done); });
+  auto finish = [&] {
+    serving_done.store(true);
+    service.join();
+    (void)source_->stop();
+    for (auto& sink : sinks_) (void)sink->stop();
   };
 
   summary.end_reason = "signal";
@@ -97,16 +156,26 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
       summary.end_reason = "max_frames";
       break;
     }
+    mark_progress(Phase::acquiring);
     auto scan = source_->acquire(timeout_ns);
-    const std::int64_t now = core::monotonic_now_ns();
+    const std::int64_t now = clock_.now_ns();
     if (scan) {
-      last = estimator_->update(scan->view, sequence_++);
-      last_frames_ = last;
+      mark_progress(Phase::estimating);
+      std::uint64_t sequence = 0;
+      {
+        std::lock_guard lock(sinks_mutex_);
+        sequence = sequence_++;
+      }
+      core::PoseMsg pose = estimator_->update(scan->view, sequence);
       const std::int64_t t_host_ns = scan->view.meta.stamp.t_host_ns;
       (void)source_->release(*scan);
-      last.latency_ns = core::monotonic_now_ns() - t_host_ns;  // host clock: the sample time may be a sensor's
-      publish(last, summary);
+      pose.latency_ns = clock_.now_ns() - t_host_ns;  // host clock: the sample time may be a sensor's
       ++summary.frames;
+      update_health();
+      publish_counted(pose);
+      last_status = pose.status;
+      last_sequence = pose.sequence;
+      last_latency_ns = pose.latency_ns;
     } else {
       const core::Error& e = scan.error();
       if (e.code == Errc::end_of_stream) {
@@ -116,8 +185,8 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
       char line[256];
       switch (e.code) {
         case Errc::timeout:
-          last = status_only(core::PoseStatus::lost);  // no fresh data: say so, never repeat a pose
-          publish(last, summary);
+        case Errc::disconnected:
+          status_counted(core::PoseStatus::lost);  // no fresh data: say so, never repeat a pose
           break;
         case Errc::corrupt_data:
         case Errc::truncated:
@@ -128,18 +197,13 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
           // One bad sample (counted by the source): report it on one line and go on.
           if (status != nullptr) std::fprintf(status, "%swarning: skipped %s\n", tty ? "\n" : "", core::format_error(e, line, sizeof line).data());
           break;
-        case Errc::disconnected:
-          last = status_only(core::PoseStatus::lost);
-          publish(last, summary);
-          break;
         default:
-          last = status_only(core::PoseStatus::fault);
-          publish(last, summary);
+          status_counted(core::PoseStatus::fault);
           summary.end_reason = "source fault";
-          (void)source_->stop();
-          for (auto& sink : sinks_) (void)sink->stop();
+          finish();
           return fail(e);
       }
+      update_health();
     }
     if (now >= next_status) {
       print_status(now);
@@ -147,15 +211,14 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
     }
   }
   // Tell consumers the stream ended: a final status-only message, never a stale pose.
-  last = status_only(core::PoseStatus::lost);
-  publish(last, summary);
-  summary.elapsed_s = static_cast<double>(core::monotonic_now_ns() - t0) / 1e9;
-  print_status(core::monotonic_now_ns());
+  status_counted(core::PoseStatus::lost);
+  summary.elapsed_s = static_cast<double>(clock_.now_ns() - t0) / 1e9;
+  summary.watchdog_trips = watchdog_trips_.load();
+  print_status(clock_.now_ns());
   if (tty) std::fputc('\n', status);
   summary.timeouts = source_->stats().timeouts;
   summary.corrupt = source_->stats().corrupt;
-  (void)source_->stop();
-  for (auto& sink : sinks_) (void)sink->stop();
+  finish();
   return summary;
 }
 

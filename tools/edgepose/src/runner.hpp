@@ -5,9 +5,11 @@
 #include <atomic>
 #include <cstdio>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "board_file.hpp"
+#include "edgepose/hal/clock.hpp"
 #include "edgepose/hal/pose_sink.hpp"
 #include "edgepose/hal/scan_source.hpp"
 #include "scan_estimator.hpp"
@@ -21,6 +23,7 @@ struct RunSummary {
   std::uint64_t sink_failures = 0;
   std::uint64_t timeouts = 0;
   std::uint64_t corrupt = 0;
+  std::uint64_t watchdog_trips = 0;  ///< stalls reported by the watchdog
   double elapsed_s = 0;
   const char* end_reason = "";  ///< "end of data", "signal", "max_frames", "source fault"
 };
@@ -33,19 +36,34 @@ class Runner {
 
   /// Runs until the source ends, `stop` becomes true, or max_frames (0: board's value).
   /// Writes a status line every runner.status_period_ms to `status` (nullptr: silent).
+  /// A service thread meanwhile serves the Modbus cells and runs the watchdog: when the loop
+  /// makes no progress for runner.watchdog_ms it publishes `lost` (stuck acquiring) or
+  /// `fault` (stuck estimating) once per stall, so consumers never keep trusting the last pose.
   core::Result<RunSummary> run(const std::atomic<bool>& stop, std::size_t max_frames, std::FILE* status);
 
  private:
+  enum class Phase : std::uint8_t { acquiring, estimating };
+
   explicit Runner(const Board& board);
-  void publish(const core::PoseMsg& pose, RunSummary& summary) noexcept;
-  core::PoseMsg status_only(core::PoseStatus status) noexcept;
+  /// Hands one pose to every sink; returns how many failed. Thread-safe (sinks_mutex_).
+  std::uint64_t publish(const core::PoseMsg& pose) noexcept;
+  /// A pose-less message with the frames of the last estimate; never a repeated pose.
+  std::uint64_t publish_status(core::PoseStatus status) noexcept;
+  void mark_progress(Phase phase) noexcept;
+  void serve(const std::atomic<bool>& done) noexcept;  // the service thread
 
   Board board_;
+  hal::SteadyClock clock_;
   std::unique_ptr<hal::ScanSource> source_;
   std::unique_ptr<ScanEstimator> estimator_;
   std::vector<std::unique_ptr<hal::PoseSink>> sinks_;
+  std::vector<ModbusCellSink*> cells_;  // the sinks that serve a handshake (owned by sinks_)
+  std::mutex sinks_mutex_;              // guards publishing, sequence_ and last_frames_
   std::uint64_t sequence_ = 0;
   core::PoseMsg last_frames_;  // frame names for status-only messages
+  std::atomic<std::int64_t> progress_ns_{0};
+  std::atomic<Phase> phase_{Phase::acquiring};
+  std::atomic<std::uint64_t> watchdog_trips_{0};
 };
 
 }  // namespace edgepose::tools
