@@ -5,4 +5,4 @@ edgepose_test(unit_replay_formats LABEL unit
               DEPS edgepose::hal_replay edgepose_test_support)
 edgepose_test(unit_board_file LABEL unit SOURCES board_file_test.cpp trajectory_metrics_test.cpp DEPS edgepose::runtime edgepose_test_support)
 edgepose_test(unit_registration LABEL unit SOURCES registration_test.cpp DEPS edgepose::est_registration edgepose_test_support)
-edgepose_test(unit_modbus_cell_sink LABEL unit SOURCES modbus_cell_sink_test.cpp DEPS edgepose::runtime edgepose::hal_mock)
+edgepose_test(unit_cell_runtime LABEL unit SOURCES modbus_cell_sink_test.cpp stall_watchdog_test.cpp DEPS edgepose::runtime edgepose::hal_mock)

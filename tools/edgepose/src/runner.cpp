@@ -27,7 +27,8 @@ core::Error named(const char* what, const std::string& name, const core::Error& 
 }
 }  // namespace
 
-Runner::Runner(const Board& board) : board_(board) {}
+Runner::Runner(const Board& board)
+    : board_(board), watchdog_(std::int64_t{board.runner.watchdog_ms} * core::kNsPerMs) {}
 
 core::Result<std::unique_ptr<Runner>> Runner::build(const Board& board) {
   std::unique_ptr<Runner> runner(new Runner(board));
@@ -72,24 +73,12 @@ std::uint64_t Runner::publish_status(core::PoseStatus status) noexcept {
   return publish(pose);
 }
 
-void Runner::mark_progress(Phase phase) noexcept {
-  phase_.store(phase);
-  progress_ns_.store(clock_.now_ns());
-}
-
 void Runner::serve(const std::atomic<bool>& done) noexcept {
   constexpr std::int64_t kPollNs = 2 * core::kNsPerMs;
-  const std::int64_t watchdog_ns = std::int64_t{board_.runner.watchdog_ms} * core::kNsPerMs;
-  std::int64_t tripped_at = 0;  // progress stamp of the stall already reported
   while (!done.load()) {
     for (ModbusCellSink* cell : cells_) (void)cell->service(kPollNs);  // errors are the link's counters
     if (cells_.empty()) clock_.sleep_until_ns(clock_.now_ns() + kPollNs);
-    const std::int64_t progress = progress_ns_.load();
-    if (progress != tripped_at && clock_.now_ns() - progress > watchdog_ns) {
-      tripped_at = progress;
-      watchdog_trips_.fetch_add(1);
-      (void)publish_status(phase_.load() == Phase::estimating ? core::PoseStatus::fault : core::PoseStatus::lost);
-    }
+    if (const auto stalled = watchdog_.check(clock_.now_ns())) (void)publish_status(*stalled);
   }
 }
 
@@ -119,7 +108,7 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
                  static_cast<unsigned long long>(source_->stats().corrupt),
                  static_cast<unsigned long long>(source_->stats().timeouts),
                  static_cast<unsigned long long>(summary.sink_failures),
-                 static_cast<unsigned long long>(watchdog_trips_.load()), tty ? "   " : "\n");
+                 static_cast<unsigned long long>(watchdog_.trips()), tty ? "   " : "\n");
     std::fflush(status);
   };
   auto publish_counted = [&](const core::PoseMsg& pose) {
@@ -136,11 +125,11 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
     const codec::CellHealth health{static_cast<std::uint32_t>(summary.frames),
                                    static_cast<std::uint32_t>(source_->stats().timeouts),
                                    static_cast<std::uint32_t>(source_->stats().corrupt),
-                                   static_cast<std::uint32_t>(watchdog_trips_.load())};
+                                   static_cast<std::uint32_t>(watchdog_.trips())};
     for (ModbusCellSink* cell : cells_) cell->set_health(health);
   };
 
-  mark_progress(Phase::acquiring);
+  watchdog_.progress(clock_.now_ns(), StallWatchdog::Phase::acquiring);
   std::atomic<bool> serving_done{false};
   std::thread service([this, &serving_done] { serve(serving_done); });
   auto finish = [&] {
@@ -156,11 +145,11 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
       summary.end_reason = "max_frames";
       break;
     }
-    mark_progress(Phase::acquiring);
+    watchdog_.progress(clock_.now_ns(), StallWatchdog::Phase::acquiring);
     auto scan = source_->acquire(timeout_ns);
     const std::int64_t now = clock_.now_ns();
     if (scan) {
-      mark_progress(Phase::estimating);
+      watchdog_.progress(clock_.now_ns(), StallWatchdog::Phase::estimating);
       std::uint64_t sequence = 0;
       {
         std::lock_guard lock(sinks_mutex_);
@@ -213,7 +202,7 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
   // Tell consumers the stream ended: a final status-only message, never a stale pose.
   status_counted(core::PoseStatus::lost);
   summary.elapsed_s = static_cast<double>(clock_.now_ns() - t0) / 1e9;
-  summary.watchdog_trips = watchdog_trips_.load();
+  summary.watchdog_trips = watchdog_.trips();
   print_status(clock_.now_ns());
   if (tty) std::fputc('\n', status);
   summary.timeouts = source_->stats().timeouts;

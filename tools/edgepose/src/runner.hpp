@@ -13,6 +13,7 @@
 #include "edgepose/hal/pose_sink.hpp"
 #include "edgepose/hal/scan_source.hpp"
 #include "scan_estimator.hpp"
+#include "stall_watchdog.hpp"
 
 namespace edgepose::tools {
 
@@ -42,14 +43,11 @@ class Runner {
   core::Result<RunSummary> run(const std::atomic<bool>& stop, std::size_t max_frames, std::FILE* status);
 
  private:
-  enum class Phase : std::uint8_t { acquiring, estimating };
-
   explicit Runner(const Board& board);
   /// Hands one pose to every sink; returns how many failed. Thread-safe (sinks_mutex_).
   std::uint64_t publish(const core::PoseMsg& pose) noexcept;
   /// A pose-less message with the frames of the last estimate; never a repeated pose.
   std::uint64_t publish_status(core::PoseStatus status) noexcept;
-  void mark_progress(Phase phase) noexcept;
   void serve(const std::atomic<bool>& done) noexcept;  // the service thread
 
   Board board_;
@@ -61,9 +59,7 @@ class Runner {
   std::mutex sinks_mutex_;              // guards publishing, sequence_ and last_frames_
   std::uint64_t sequence_ = 0;
   core::PoseMsg last_frames_;  // frame names for status-only messages
-  std::atomic<std::int64_t> progress_ns_{0};
-  std::atomic<Phase> phase_{Phase::acquiring};
-  std::atomic<std::uint64_t> watchdog_trips_{0};
+  StallWatchdog watchdog_;
 };
 
 }  // namespace edgepose::tools
