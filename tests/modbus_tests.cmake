@@ -9,3 +9,14 @@ find_package(Threads REQUIRED)
 edgepose_test(unit_modbus LABEL unit
               SOURCES unit/modbus_request_test.cpp unit/modbus_register_bank_test.cpp
               DEPS edgepose::hal_modbus Threads::Threads)
+
+# Helpers shared by the socket, peer and alloc tests.
+add_library(edgepose_modbus_test_peer STATIC ${CMAKE_CURRENT_SOURCE_DIR}/unit/modbus_test_peer.cpp)
+target_include_directories(edgepose_modbus_test_peer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+target_link_libraries(edgepose_modbus_test_peer PUBLIC edgepose::hal Threads::Threads)
+edgepose_target_defaults(edgepose_modbus_test_peer)
+
+edgepose_test(contract_modbus_tcp_server LABEL contract
+              SOURCES contract/modbus_tcp_server_contract_test.cpp contract/modbus_tcp_link_contract_test.cpp
+              DEPS edgepose::hal_modbus edgepose::hal_mock edgepose_modbus_test_peer)
+target_include_directories(contract_modbus_tcp_server PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/contract)

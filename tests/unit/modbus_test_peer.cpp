@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "modbus_test_peer.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+
+namespace edgepose::test::modbus {
+
+ServiceThread::ServiceThread(hal::ModbusLink& link)
+    : thread_([this, &link] {
+        while (!stop_) {
+          if (!link.poll(5'000'000)) ++failed_;
+        }
+      }) {}
+
+ServiceThread::~ServiceThread() {
+  stop_ = true;
+  thread_.join();
+}
+
+RawClient::RawClient(std::uint16_t port) {
+  fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
+    ::close(fd_);
+    fd_ = -1;
+  }
+}
+
+RawClient::~RawClient() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void RawClient::send(const Bytes& bytes) const { (void)::send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL); }
+
+std::optional<Bytes> RawClient::receive(std::size_t n, int timeout_ms) const {
+  Bytes out(n);
+  std::size_t got = 0;
+  while (got < n) {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, timeout_ms) <= 0) return std::nullopt;
+    const ssize_t r = ::recv(fd_, out.data() + got, n - got, 0);
+    if (r <= 0) return std::nullopt;
+    got += static_cast<std::size_t>(r);
+  }
+  return out;
+}
+
+bool RawClient::silent(int quiet_ms) const {
+  pollfd p{fd_, POLLIN, 0};
+  return ::poll(&p, 1, quiet_ms) == 0;
+}
+
+bool RawClient::closed_by_server(int timeout_ms) const {
+  pollfd p{fd_, POLLIN, 0};
+  if (::poll(&p, 1, timeout_ms) <= 0) return false;
+  std::array<std::uint8_t, 16> b{};
+  return ::recv(fd_, b.data(), b.size(), MSG_DONTWAIT) <= 0;
+}
+
+Bytes tcp_adu(std::uint16_t tid, const Bytes& pdu, std::uint8_t unit) {
+  const std::size_t length = pdu.size() + 1;
+  Bytes b(7 + pdu.size());
+  b[0] = static_cast<std::uint8_t>(tid >> 8);
+  b[1] = static_cast<std::uint8_t>(tid & 0xFF);
+  b[4] = static_cast<std::uint8_t>(length >> 8);
+  b[5] = static_cast<std::uint8_t>(length & 0xFF);
+  b[6] = unit;
+  std::copy(pdu.begin(), pdu.end(), b.begin() + 7);
+  return b;
+}
+
+CommandResult run_command(const std::string& command, int timeout_s) {
+  CommandResult r;
+  const std::string full = "timeout " + std::to_string(timeout_s) + " " + command + " 2>&1";
+  FILE* pipe = ::popen(full.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 512> buffer{};
+  while (std::fgets(buffer.data(), static_cast<int>(buffer.size()), pipe) != nullptr) r.output += buffer.data();
+  const int status = ::pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace edgepose::test::modbus
