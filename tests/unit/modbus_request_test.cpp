@@ -214,9 +214,13 @@ TEST(ModbusRtuValidator, BadCrcIsDropped) {
 TEST(ModbusRtuValidator, TruncatedFramesAreDropped) {
   EXPECT_EQ(rtu({}).drop, DropReason::truncated);
   EXPECT_EQ(rtu({0x01, 0x03, 0x84}).drop, DropReason::truncated);
-  // A CRC-correct frame whose PDU is short for its function: exception, not silence (the
-  // frame was delimited and is ours).
-  EXPECT_EQ(rtu(rtu_adu({0x01, 0x03, 0x00, 0x00})).exception, ExceptionCode::illegal_data_value);
+  // Shorter than its function needs (8 bytes for FC03), cut by an inter-frame gap: truncated,
+  // even when the last two bytes happen to be a valid CRC.
+  EXPECT_EQ(rtu({0x01, 0x03, 0x00, 0x00, 0x00}).drop, DropReason::truncated);
+  EXPECT_EQ(rtu(rtu_adu({0x01, 0x03, 0x00, 0x00})).drop, DropReason::truncated);
+  // Whole and CRC-correct but the byte count lies (2 for 2 registers): exception, not silence.
+  EXPECT_EQ(rtu(rtu_adu({0x01, 0x10, 0x00, 10, 0x00, 0x02, 0x02, 0x00, 0x01})).exception,
+            ExceptionCode::illegal_data_value);
 }
 
 TEST(ModbusRtuValidator, WrongUnitAndBroadcastAreDropped) {

@@ -64,4 +64,23 @@ struct CommandResult {
 };
 CommandResult run_command(const std::string& command, int timeout_s = 20);
 
+/// A child process (socat, a python peer) stopped with SIGTERM when destroyed.
+class Process {
+ public:
+  explicit Process(const std::vector<std::string>& argv);
+  ~Process() { stop(); }
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+  bool running() const { return pid_ > 0; }
+  void stop();
+
+ private:
+  int pid_ = -1;
+};
+
+/// A TCP port on 127.0.0.1 that was free a moment ago.
+std::uint16_t free_tcp_port();
+/// True once something accepts connections on 127.0.0.1:port (polls up to timeout_ms).
+bool wait_for_listener(std::uint16_t port, int timeout_ms = 10000);
+
 }  // namespace edgepose::test::modbus

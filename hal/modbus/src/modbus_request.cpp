@@ -135,6 +135,10 @@ Decision check_rtu_adu(std::span<const std::uint8_t> frame, const BankLayout& la
   Decision d;
   d.frame_bytes = frame.size();
   if (frame.size() < 4 || frame.size() > kMaxRtuAduBytes) return dropped(d, DropReason::truncated);
+  // Shorter than its function code needs (a gap cut it): truncated, whatever the last two bytes say.
+  if (const std::size_t need = rtu_request_bytes(frame); need != 0 && frame.size() < need) {
+    return dropped(d, DropReason::truncated);
+  }
   const std::size_t body = frame.size() - 2;
   const std::uint16_t sent = static_cast<std::uint16_t>(frame[body] | (frame[body + 1] << 8));  // CRC low byte first
   if (crc16(frame.first(body)) != sent) return dropped(d, DropReason::bad_crc);
