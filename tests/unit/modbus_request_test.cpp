@@ -139,6 +139,16 @@ TEST(ModbusValidator, WrongUnitIdIsDroppedButConsumed) {
   EXPECT_EQ(d.frame_bytes, 12U);
 }
 
+TEST(ModbusValidator, Unit0xFFIsServedOnlyWhenTheLayoutSaysSo) {
+  EXPECT_EQ(tcp(tcp_adu({0x03, 0x00, 0x00, 0x00, 0x01}, 0xFF)).drop, DropReason::wrong_unit);
+  BankLayout tcp_layout = kLayout;
+  tcp_layout.accept_unit_ff = true;
+  const Decision d = check_tcp_adu(tcp_adu({0x03, 0x00, 0x00, 0x00, 0x01}, 0xFF), tcp_layout);
+  EXPECT_EQ(d.verdict, Verdict::serve);
+  EXPECT_EQ(d.unit_id, 0xFF);  // echoed in the response
+  EXPECT_EQ(check_tcp_adu(tcp_adu({0x03, 0x00, 0x00, 0x00, 0x01}, 0x02), tcp_layout).drop, DropReason::wrong_unit);
+}
+
 TEST(ModbusValidator, BadProtocolIdAndImpossibleLengthsLoseFraming) {
   Bytes bad_protocol = tcp_adu({0x03, 0x00, 0x00, 0x00, 0x01});
   bad_protocol[3] = 0x01;

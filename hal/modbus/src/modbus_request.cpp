@@ -119,7 +119,7 @@ Decision check_tcp_adu(std::span<const std::uint8_t> stream, const BankLayout& l
   }
   const std::size_t frame_bytes = 6 + length;
   const std::uint8_t unit = stream[6];
-  if (unit != layout.unit_id) {
+  if (unit != layout.unit_id && !(layout.accept_unit_ff && unit == 0xFF)) {
     d.unit_id = unit;
     d.frame_bytes = frame_bytes;
     return dropped(d, DropReason::wrong_unit);

@@ -110,14 +110,19 @@ core::Error ModbusTcpClient::request_failed(int err, const char* where) noexcept
   LinkCounters::bump(counters_.errors);
   if (is_plc_exception(err)) {  // the PLC answered: the link is fine
     LinkCounters::bump(counters_.rejected);
-    return make_sys_error(Errc::io_error, err, where, "PLC exception %d: %s", err - MODBUS_ENOBASE, modbus_strerror(err));
+    core::Error e = make_error(Errc::io_error, where, "PLC exception %d: %s", err - MODBUS_ENOBASE, modbus_strerror(err));
+    e.sys_errno = err;
+    return e;
   }
   // Reset, timeout, or a reply that does not match: a late or stray reply would confuse the
   // next request, so start over on a fresh connection (at once on the next call).
   drop_link();
   next_attempt_ns_ = 0;
-  return make_sys_error(Errc::disconnected, err, where, "PLC %s:%u: %s", config_.host.c_str(), unsigned{config_.port},
-                        modbus_strerror(err));
+  // modbus_strerror() knows both errno and libmodbus's own codes (EMBBADDATA ...).
+  core::Error e = make_error(Errc::disconnected, where, "PLC %s:%u: %s", config_.host.c_str(), unsigned{config_.port},
+                             modbus_strerror(err));
+  e.sys_errno = err;
+  return e;
 }
 
 core::Status ModbusTcpClient::check_range(std::uint16_t address, std::size_t count, const char* where) noexcept {

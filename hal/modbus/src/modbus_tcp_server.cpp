@@ -48,7 +48,9 @@ core::Status ModbusTcpServer::on_configure() {
     return fail(make_error(Errc::invalid_config, kWhere, "bind_address '%s' is not an IPv4 address",
                            config_.bind_address.c_str()));
   }
-  EDGEPOSE_TRY(bank_.configure({config_.register_count, config_.writable_first, config_.writable_count, config_.unit_id}, kWhere));
+  EDGEPOSE_TRY(bank_.configure({config_.register_count, config_.writable_first, config_.writable_count, config_.unit_id,
+                                  config_.accept_unit_ff},
+                                 kWhere));
   clients_.assign(config_.max_clients, Client{});
   pollfds_.assign(config_.max_clients + 1, pollfd{});
   poll_client_.assign(config_.max_clients, 0);

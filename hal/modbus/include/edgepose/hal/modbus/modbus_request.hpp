@@ -40,6 +40,9 @@ struct BankLayout {
   std::uint16_t writable_first = 0;  ///< peers may write [writable_first, writable_first + writable_count)
   std::uint16_t writable_count = 0;  ///< 0: the whole bank is read-only to peers
   std::uint8_t unit_id = 1;          ///< requests for another unit are dropped (no reply)
+  /// TCP only: also serve unit id 0xFF, which the TCP implementation guide (4.4.1) recommends
+  /// for a device addressed by its IP (libmodbus's default for TCP).
+  bool accept_unit_ff = false;
 };
 
 enum class Verdict : std::uint8_t {

@@ -31,6 +31,7 @@ class ModbusTcpServer final : public ModbusLink {
     std::string bind_address = "127.0.0.1";  ///< IPv4 address to listen on ("0.0.0.0": every interface)
     std::uint16_t port = 502;                 ///< 0: an ephemeral port, see bound_port()
     std::uint8_t unit_id = 1;                 ///< requests for another unit id are dropped
+    bool accept_unit_ff = true;               ///< also serve unit 0xFF (TCP guide 4.4.1; libmodbus's default)
     std::uint16_t register_count = 256;       ///< bank size; addresses are 0-based
     std::uint16_t writable_first = 0;         ///< peers may write [first, first + count) only
     std::uint16_t writable_count = 0;         ///< 0: peers may write nothing
