@@ -34,3 +34,28 @@ if(EDGEPOSE_BUILD_ALLOC_TESTS AND EDGEPOSE_HAVE_LIBMODBUS)
   target_include_directories(alloc_modbus PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/alloc)
   target_compile_options(alloc_modbus PRIVATE -UNDEBUG)
 endif()
+
+# libFuzzer target for the validator (clang; same tree as the lidar fuzzers):
+#   cmake -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DEDGEPOSE_BUILD_FUZZERS=ON -DEDGEPOSE_BUILD_ALLOC_TESTS=OFF
+#   ninja -C build/fuzz fuzz_modbus_request && ./build/fuzz/tests/fuzz_modbus_request -max_total_time=60
+if(EDGEPOSE_BUILD_FUZZERS)
+  set(modbus_fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  target_compile_options(edgepose_hal_modbus PRIVATE ${modbus_fuzz_flags})
+  target_link_options(edgepose_hal_modbus INTERFACE -fsanitize=address,undefined)
+  add_executable(fuzz_modbus_request fuzz/modbus_request_fuzz.cpp)
+  target_link_libraries(fuzz_modbus_request PRIVATE edgepose::hal_modbus)
+  target_compile_options(fuzz_modbus_request PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+  target_link_options(fuzz_modbus_request PRIVATE -fsanitize=fuzzer,address,undefined)
+  edgepose_target_defaults(fuzz_modbus_request)
+endif()
+
+# Throughput benchmark (label bench, off by default): ctest -L bench after
+#   cmake --preset host-sim -DEDGEPOSE_BUILD_MODBUS_BENCH=ON && ninja -C build/host-sim bench_modbus_server
+option(EDGEPOSE_BUILD_MODBUS_BENCH "Build the Modbus TCP server benchmark (label bench; needs libmodbus)" OFF)
+if(EDGEPOSE_BUILD_MODBUS_BENCH AND EDGEPOSE_HAVE_LIBMODBUS)
+  add_executable(bench_modbus_server bench/modbus_server_bench.cpp)
+  target_link_libraries(bench_modbus_server PRIVATE edgepose::hal_modbus edgepose_dep::libmodbus Threads::Threads)
+  edgepose_target_defaults(bench_modbus_server)
+  add_test(NAME bench_modbus_server COMMAND bench_modbus_server 5)
+  set_tests_properties(bench_modbus_server PROPERTIES LABELS bench TIMEOUT 60)
+endif()
