@@ -143,8 +143,8 @@ core::Status ModbusTcpServer::on_poll(std::int64_t timeout_ns) noexcept {
     const std::int64_t now = core::monotonic_now_ns();
     for (Client& c : clients_) {
       if (c.fd >= 0 && now - c.last_activity_ns > config_.idle_timeout_ns) {
-        close_client(c);
         ++clients_idle_closed_;
+        close_client(c);
       }
     }
   }
@@ -168,8 +168,8 @@ void ModbusTcpServer::accept_clients() noexcept {
       }
     }
     if (slot == nullptr) {
+      ++clients_refused_;  // counted first: a test that sees the close then reads the counter
       ::close(fd);
-      ++clients_refused_;
       continue;
     }
     const int one = 1;
