@@ -29,7 +29,7 @@ endif()
 
 if(EDGEPOSE_BUILD_ALLOC_TESTS AND EDGEPOSE_HAVE_LIBMODBUS)
   edgepose_test(alloc_modbus LABEL alloc SOURCES alloc/modbus_transport_alloc_test.cpp $<TARGET_OBJECTS:edgepose_alloc_counter>
-                DEPS edgepose::hal_libmodbus edgepose_dep::libmodbus Threads::Threads Eigen3::Eigen)
+                DEPS edgepose::hal_libmodbus edgepose_dep::libmodbus edgepose_modbus_test_peer Eigen3::Eigen)
   target_compile_definitions(alloc_modbus PRIVATE EIGEN_RUNTIME_NO_MALLOC)
   target_include_directories(alloc_modbus PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/alloc)
   target_compile_options(alloc_modbus PRIVATE -UNDEBUG)

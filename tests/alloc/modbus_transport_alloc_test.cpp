@@ -12,8 +12,10 @@
 
 #include "alloc_counter.hpp"
 #include "edgepose/hal/modbus/modbus_request.hpp"
+#include "edgepose/hal/modbus/modbus_rtu_server.hpp"
 #include "edgepose/hal/modbus/modbus_tcp_client.hpp"
 #include "edgepose/hal/modbus/modbus_tcp_server.hpp"
+#include "modbus_test_peer.hpp"
 
 namespace edgepose::test {
 namespace {
@@ -107,6 +109,43 @@ TEST(ModbusAllocations, TcpClientReadWritePoll) {
   }
   stop = true;
   service.join();
+}
+
+TEST(ModbusAllocations, RtuServerPollWhileAMasterReadsOverAPty) {
+  modbus::PtyPair pty;
+  hal::modbus::ModbusRtuServer::Config c;
+  c.device = pty.server_end();
+  c.register_count = 64;
+  hal::modbus::ModbusRtuServer server(c);
+  ASSERT_TRUE(server.configure() && server.start());
+  modbus_t* master = modbus_new_rtu(pty.peer_end().c_str(), 19200, 'E', 8, 1);
+  ASSERT_NE(master, nullptr);
+  ASSERT_EQ(modbus_set_slave(master, 1), 0);
+  ASSERT_EQ(modbus_connect(master), 0);
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint64_t> answered{0};
+  std::thread master_thread([&] {
+    std::array<std::uint16_t, 40> regs{};
+    while (!stop) {
+      if (modbus_read_registers(master, 0, 40, regs.data()) == 40) ++answered;
+    }
+  });
+  for (int i = 0; i < 100 && answered < 3; ++i) (void)server.poll(10'000'000);  // warm-up
+  std::array<std::uint16_t, 40> pose{};
+  {
+    AllocationScope scope(false);
+    for (int i = 0; i < 50; ++i) {
+      ASSERT_TRUE(server.write_registers(0, pose));
+      ASSERT_TRUE(server.poll(10'000'000));
+    }
+    EXPECT_EQ(scope.counted().total(), 0U) << "news " << scope.counted().news << ", mallocs " << scope.counted().mallocs;
+  }
+  stop = true;
+  for (int i = 0; i < 20; ++i) (void)server.poll(10'000'000);
+  master_thread.join();
+  modbus_close(master);
+  modbus_free(master);
+  EXPECT_GT(answered.load(), 10U);
 }
 
 TEST(ModbusAllocations, RefusingBadFramesDoesNotAllocate) {

@@ -96,29 +96,6 @@ TEST(ModbusTcpServerPeers, PymodbusClientSeesTheSameBank) {
   EXPECT_EQ(server.stats().rejected, 3U);
 }
 
-// A socat pty pair: the server opens one end, the peers the other.
-class PtyPair {
- public:
-  PtyPair() : dir_(std::filesystem::temp_directory_path() / ("edgepose_rtu_" + std::to_string(::getpid()))) {
-    std::filesystem::create_directories(dir_);
-    socat_ = std::make_unique<Process>(std::vector<std::string>{
-        "socat", "pty,raw,echo=0,link=" + server_end(), "pty,raw,echo=0,link=" + peer_end()});
-    for (int i = 0; i < 200 && !(std::filesystem::exists(server_end()) && std::filesystem::exists(peer_end())); ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-  }
-  ~PtyPair() {
-    socat_.reset();
-    std::filesystem::remove_all(dir_);
-  }
-  std::string server_end() const { return (dir_ / "server").string(); }
-  std::string peer_end() const { return (dir_ / "peer").string(); }
-
- private:
-  std::filesystem::path dir_;
-  std::unique_ptr<Process> socat_;
-};
-
 ModbusRtuServer::Config rtu_config(const std::string& device) {
   ModbusRtuServer::Config c;
   c.device = device;

@@ -14,6 +14,7 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 
 extern char** environ;
 
@@ -112,6 +113,21 @@ void Process::stop() {
   int status = 0;
   ::waitpid(pid_, &status, 0);
   pid_ = -1;
+}
+
+PtyPair::PtyPair()
+    : dir_((std::filesystem::temp_directory_path() / ("edgepose_rtu_" + std::to_string(::getpid()))).string()) {
+  std::filesystem::create_directories(dir_);
+  socat_ = std::make_unique<Process>(
+      std::vector<std::string>{"socat", "pty,raw,echo=0,link=" + server_end(), "pty,raw,echo=0,link=" + peer_end()});
+  for (int i = 0; i < 200 && !(std::filesystem::exists(server_end()) && std::filesystem::exists(peer_end())); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+PtyPair::~PtyPair() {
+  socat_.reset();
+  std::filesystem::remove_all(dir_);
 }
 
 std::uint16_t free_tcp_port() {

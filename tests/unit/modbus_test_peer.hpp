@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <thread>
@@ -76,6 +77,21 @@ class Process {
 
  private:
   int pid_ = -1;
+};
+
+/// A socat pty pair (PLATFORM.md): the server opens server_end(), the peers peer_end().
+class PtyPair {
+ public:
+  PtyPair();
+  ~PtyPair();
+  PtyPair(const PtyPair&) = delete;
+  PtyPair& operator=(const PtyPair&) = delete;
+  std::string server_end() const { return dir_ + "/server"; }
+  std::string peer_end() const { return dir_ + "/peer"; }
+
+ private:
+  std::string dir_;
+  std::unique_ptr<Process> socat_;
 };
 
 /// A TCP port on 127.0.0.1 that was free a moment ago.
