@@ -179,16 +179,22 @@ core::Status ModbusTcpClient::on_read(std::uint16_t address, std::span<std::uint
 core::Status ModbusTcpClient::on_poll(std::int64_t timeout_ns) noexcept {
   constexpr const char* where = "modbus_tcp_client poll";
   int fd = -1;
+  core::Status link;
+  std::int64_t backoff_wait = 0;
   {
     const std::lock_guard lock(mutex_);
-    if (auto s = ensure_connected(where); !s) {
-      // Wait out the rest of the timeout (or until the next attempt is due), then report.
-      const std::int64_t wait = std::clamp<std::int64_t>(next_attempt_ns_ - core::monotonic_now_ns(), 0, std::max<std::int64_t>(timeout_ns, 0));
-      const timespec ts{static_cast<time_t>(wait / core::kNsPerS), static_cast<long>(wait % core::kNsPerS)};
-      (void)::nanosleep(&ts, nullptr);
-      return s;
+    link = ensure_connected(where);
+    if (link) {
+      fd = modbus_get_socket(ctx_);
+    } else {
+      backoff_wait = std::clamp<std::int64_t>(next_attempt_ns_ - core::monotonic_now_ns(), 0, std::max<std::int64_t>(timeout_ns, 0));
     }
-    fd = modbus_get_socket(ctx_);
+  }
+  if (!link) {
+    // Wait (without the lock) until the next attempt is due or the timeout ends, then report.
+    const timespec ts{static_cast<time_t>(backoff_wait / core::kNsPerS), static_cast<long>(backoff_wait % core::kNsPerS)};
+    (void)::nanosleep(&ts, nullptr);
+    return link;
   }
   // Wait without the lock so that register calls go ahead; wake early if the PLC closes.
   const std::int64_t wait = std::max<std::int64_t>(timeout_ns, 0);
