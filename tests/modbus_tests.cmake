@@ -20,6 +20,10 @@ edgepose_test(contract_modbus_tcp_server LABEL contract
               SOURCES contract/modbus_tcp_server_contract_test.cpp contract/modbus_tcp_link_contract_test.cpp
               DEPS edgepose::hal_modbus edgepose::hal_mock edgepose_modbus_test_peer)
 target_include_directories(contract_modbus_tcp_server PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/contract)
+if(EDGEPOSE_HAVE_LIBMODBUS)
+  target_link_libraries(contract_modbus_tcp_server PRIVATE edgepose::hal_libmodbus)
+  target_compile_definitions(contract_modbus_tcp_server PRIVATE EDGEPOSE_HAVE_LIBMODBUS=1)
+endif()
 
 if(EDGEPOSE_HAVE_LIBMODBUS)
   # Real peers: mbpoll, socat and /usr/bin/python3 with python3-pymodbus (tools/setup packages).
