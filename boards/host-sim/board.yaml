@@ -28,6 +28,14 @@ outputs:
   - kind: pose-file
     path: out/host-sim-poses.csv
     format: csv
+  # A robot cell's view of the same poses (docs/register-map.md), on loopback only. Try:
+  #   mbpoll -m tcp -p 1502 -a 1 -t 4:float -B -r 39 -c 7 -1 127.0.0.1
+  - kind: modbus-tcp
+    address: 127.0.0.1
+    port: 1502
+    unit_id: 1
+    register_map: {rotation: quaternion_wxyz, length_unit: mm, number_format: float32, word_order: abcd}
+    handshake: {mode: continuous, max_pose_age_ms: 500}
 runner:
   status_period_ms: 1000
   acquire_timeout_ms: 500

@@ -14,6 +14,15 @@ namespace {
 
 std::string board(const std::string& name) { return std::string(EDGEPOSE_SOURCE_DIR) + "/boards/" + name + "/board.yaml"; }
 
+// The host-sim board as a string that runs from any folder, its Modbus server on an ephemeral
+// port (tests run in parallel; the shipped board's fixed 1502 would collide).
+std::string host_sim_yaml() {
+  std::string yaml = read_bytes(board("host-sim"));
+  yaml.replace(yaml.find("path: data/scans"), 16, "path: " + std::string(EDGEPOSE_SOURCE_DIR) + "/boards/host-sim/data/scans");
+  yaml.replace(yaml.find("port: 1502"), 10, "port: 0");
+  return yaml;
+}
+
 void expect_one_line_error(const CliResult& r, const std::string& must_mention) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_EQ(r.signal, 0) << "no crash";
@@ -47,7 +56,8 @@ TEST(Cli, VersionJsonIsOneObject) {
 
 TEST(Cli, HostSimRunsAndWritesOnePoseLinePerFrame) {
   const std::string dir = scratch_dir("cli-host-sim");
-  const CliResult r = run_cli({"run", "--board", board("host-sim"), "--max-frames", "12", "--json"}, 30000, -1, dir);
+  write_bytes(dir + "/board.yaml", host_sim_yaml());
+  const CliResult r = run_cli({"run", "--board", dir + "/board.yaml", "--max-frames", "12", "--json"}, 30000, -1, dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"frames\": 12"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"end\": \"max_frames\""), std::string::npos) << r.out;
@@ -67,9 +77,8 @@ TEST(Cli, HostSimRunsAndWritesOnePoseLinePerFrame) {
 TEST(Cli, SigtermStopsARunCleanlyWithAFinalStatus) {
   const std::string dir = scratch_dir("cli-sigterm");
   // host-sim without a frame limit: only the signal ends it.
-  std::string yaml = read_bytes(board("host-sim"));
+  std::string yaml = host_sim_yaml();
   yaml.replace(yaml.find("max_frames: 50"), 14, "max_frames: 0");
-  yaml.replace(yaml.find("path: data/scans"), 16, "path: " + std::string(EDGEPOSE_SOURCE_DIR) + "/boards/host-sim/data/scans");
   write_bytes(dir + "/endless.yaml", yaml);
   const CliResult r = run_cli({"run", "--board", dir + "/endless.yaml", "--json"}, 20000, 1500, dir);
   EXPECT_EQ(r.signal, 0) << "handled, not killed";
@@ -100,11 +109,10 @@ TEST(Cli, AMissingReplayFolderIsAOneLineConfigureError) {
 
 TEST(Cli, ABoardForHardwareThisBinaryLacksSaysWhatIsMissing) {
   const std::string dir = scratch_dir("cli-not-built");
-  std::string yaml = read_bytes(board("host-sim"));
-  yaml.replace(yaml.find("path: data/scans"), 16, "path: " + std::string(EDGEPOSE_SOURCE_DIR) + "/boards/host-sim/data/scans");
-  yaml.replace(yaml.find("  - kind: pose-file"), std::string("  - kind: pose-file").size(), "  - kind: modbus-tcp\n    address: 127.0.0.1\n  - kind: pose-file");
+  std::string yaml = host_sim_yaml();
+  yaml.replace(yaml.find("backend: replay-pcd"), 19, "backend: aravis\n    address: 192.168.3.20");
   write_bytes(dir + "/board.yaml", yaml);
-  expect_one_line_error(run_cli({"run", "--board", dir + "/board.yaml"}, 30000, -1, dir), "backend 'modbus-tcp' is not built into this binary");
+  expect_one_line_error(run_cli({"run", "--board", dir + "/board.yaml"}, 30000, -1, dir), "backend 'aravis' is not built into this binary");
 }
 
 TEST(Cli, ALidarThatCannotBindIsAOneLineConfigureError) {

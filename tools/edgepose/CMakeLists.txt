@@ -6,6 +6,12 @@ add_library(edgepose_runtime src/board_file.cpp src/backend_registry.cpp src/run
 add_library(edgepose::runtime ALIAS edgepose_runtime)
 target_include_directories(edgepose_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_replay edgepose::hal_lidar edgepose::est_scan_centroid edgepose::est_lidar_odometry edgepose::hal_codec yaml-cpp)
+target_compile_definitions(edgepose_runtime PRIVATE EDGEPOSE_FIRMWARE_VERSION=${PROJECT_VERSION_MAJOR}*256+${PROJECT_VERSION_MINOR})
+target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_modbus)
+if(EDGEPOSE_HAVE_LIBMODBUS)
+  target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_libmodbus)
+  target_compile_definitions(edgepose_runtime PRIVATE EDGEPOSE_HAVE_LIBMODBUS=1)
+endif()
 edgepose_target_defaults(edgepose_runtime)
 
 # Which backends this binary has, for `edgepose version`.

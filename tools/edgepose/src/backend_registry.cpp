@@ -5,6 +5,11 @@
 #include <filesystem>
 
 #include "edgepose/hal/lidar/pcap_scan_source.hpp"
+#include "edgepose/hal/modbus/modbus_tcp_server.hpp"
+#if EDGEPOSE_HAVE_LIBMODBUS
+#include "edgepose/hal/modbus/modbus_rtu_server.hpp"
+#include "edgepose/hal/modbus/modbus_tcp_client.hpp"
+#endif
 #include "edgepose/hal/lidar/udp_scan_source.hpp"
 #include "edgepose/hal/replay/file_scan_source.hpp"
 #include "edgepose/hal/replay/pose_file_sink.hpp"
@@ -16,6 +21,13 @@ using core::fail;
 using core::make_error;
 
 namespace {
+constexpr std::uint16_t kFirmwareVersion = EDGEPOSE_FIRMWARE_VERSION;  // major << 8 | minor
+#if EDGEPOSE_HAVE_LIBMODBUS
+constexpr bool kHaveLibmodbus = true;
+#else
+constexpr bool kHaveLibmodbus = false;
+#endif
+
 // The single list of backend names. Known-but-not-built entries let a board for real hardware
 // validate on any machine, and make `edgepose run` say what is missing instead of "unknown".
 constexpr std::array<BackendInfo, 18> kBackends = {{
@@ -31,9 +43,9 @@ constexpr std::array<BackendInfo, 18> kBackends = {{
     {"libcamera", BackendRole::frame, false, false, "the camera HAL (issue 5)"},
     {"openni2", BackendRole::rgbd, false, false, "an RGB-D HAL (not scheduled)"},
     {"pose-file", BackendRole::sink, true, true, ""},
-    {"modbus-tcp", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
-    {"modbus-rtu", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
-    {"modbus-client", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
+    {"modbus-tcp", BackendRole::sink, true, false, ""},
+    {"modbus-rtu", BackendRole::sink, kHaveLibmodbus, false, "libmodbus (libmodbus-dev, EDGEPOSE_WITH_LIBMODBUS)"},
+    {"modbus-client", BackendRole::sink, kHaveLibmodbus, false, "libmodbus (libmodbus-dev, EDGEPOSE_WITH_LIBMODBUS)"},
     {"socketcan", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
     {"can-udp", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
     {"mavlink-udp", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
@@ -96,11 +108,11 @@ core::Result<std::unique_ptr<hal::ScanSource>> make_lidar_source(const SourceSpe
 
 core::Result<std::unique_ptr<hal::ScanSource>> make_scan_source(const SourceSpec& spec, const Capacities& caps) {
   const BackendInfo* info = find_backend(spec.backend);
+  if (info != nullptr && !info->built) return fail(not_built(*info));  // first: no build of it would do
   if (info == nullptr || info->role != BackendRole::scan) {
     return fail(make_error(Errc::invalid_config, "runner", "source '%s': backend '%s' does not produce scans",
                            spec.name.c_str(), spec.backend.c_str()));
   }
-  if (!info->built) return fail(not_built(*info));
   if (spec.backend == "replay-pcap" || spec.backend == "velodyne-udp" || spec.backend == "ouster-udp") {
     return make_lidar_source(spec, caps);
   }
@@ -115,12 +127,58 @@ core::Result<std::unique_ptr<hal::ScanSource>> make_scan_source(const SourceSpec
   return std::make_unique<hal::replay::FileScanSource>(std::move(config));
 }
 
-core::Result<std::unique_ptr<hal::PoseSink>> make_pose_sink(const OutputSpec& spec, const hal::Clock& /*clock*/) {
+namespace {
+// The transport under a Modbus cell: a bank holding the map at its base address, where peers
+// may write the command block only.
+std::unique_ptr<hal::ModbusLink> make_modbus_link(const OutputSpec& spec) {
+  const codec::RegisterMapConfig& map = spec.modbus.map;
+  const auto bank = static_cast<std::uint16_t>(map.base_address + codec::register_count(map));
+  const auto unit = static_cast<std::uint8_t>(spec.unit_id);
+#if EDGEPOSE_HAVE_LIBMODBUS
+  if (spec.kind == "modbus-rtu") {
+    hal::modbus::ModbusRtuServer::Config c;
+    c.device = spec.device;
+    c.baud = spec.baud;
+    c.parity = spec.parity;
+    c.unit_id = unit;
+    c.register_count = bank;
+    c.writable_first = map.base_address;
+    c.writable_count = codec::reg::kCommandCount;
+    return std::make_unique<hal::modbus::ModbusRtuServer>(std::move(c));
+  }
+  if (spec.kind == "modbus-client") {
+    // Client mode: the map lives in the PLC's registers from base_address on.
+    hal::modbus::ModbusTcpClient::Config c;
+    c.host = spec.address;
+    c.port = static_cast<std::uint16_t>(spec.port);
+    c.unit_id = unit;
+    c.register_count = bank;
+    return std::make_unique<hal::modbus::ModbusTcpClient>(std::move(c));
+  }
+#endif
+  hal::modbus::ModbusTcpServer::Config c;
+  if (!spec.address.empty()) c.bind_address = spec.address;
+  c.port = static_cast<std::uint16_t>(spec.port);
+  c.unit_id = unit;
+  c.register_count = bank;
+  c.writable_first = map.base_address;
+  c.writable_count = codec::reg::kCommandCount;
+  c.max_clients = static_cast<std::size_t>(spec.max_clients);
+  return std::make_unique<hal::modbus::ModbusTcpServer>(std::move(c));
+}
+}  // namespace
+
+core::Result<std::unique_ptr<hal::PoseSink>> make_pose_sink(const OutputSpec& spec, const hal::Clock& clock) {
   const BackendInfo* info = find_backend(spec.kind);
   if (info == nullptr || info->role != BackendRole::sink) {
     return fail(make_error(Errc::invalid_config, "runner", "output '%s' is not a pose sink", spec.kind.c_str()));
   }
   if (!info->built) return fail(not_built(*info));
+  if (spec.kind.starts_with("modbus-")) {
+    ModbusCellConfig config = spec.modbus;
+    config.firmware_version = kFirmwareVersion;
+    return std::make_unique<ModbusCellSink>(make_modbus_link(spec), config, clock);
+  }
   // An output folder is created here, at configure time, so a fresh checkout runs as is.
   const std::filesystem::path parent = std::filesystem::path(spec.path).parent_path();
   std::error_code ec;

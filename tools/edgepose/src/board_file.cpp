@@ -98,7 +98,8 @@ OutputSpec parse_output(std::size_t index, const YAML::Node& node) {
   o.path = f.string("path", false);
   o.format = f.one_of("format", {"csv", "kitti"}, false, "csv");
   o.address = f.string("address", false);
-  o.port = static_cast<int>(f.count("port", 0, 65535, 0));
+  // Modbus's registered port unless set; 0 asks the system for a free one (tests).
+  o.port = static_cast<int>(f.count("port", 0, 65535, o.kind.starts_with("modbus-") ? 502 : 0));
   o.unit_id = static_cast<int>(f.count("unit_id", 0, 247, 1));
   o.interface_name = f.string("interface", false);
   o.device = f.string("device", false);
