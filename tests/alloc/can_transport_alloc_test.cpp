@@ -59,7 +59,7 @@ TEST(CanAllocations, UdpSendAndReceiveOnLoopback) {
 
 TEST(CanAllocations, PoseSinkOverTheMockBus) {
   hal::mock::MockCanBus::Config c;
-  c.tx_capacity = 4 * (kCycles + 10) + 10;
+  c.tx_capacity = 6 * (kCycles + 10);  // four pose frames and up to two heartbeats per cycle
   hal::mock::MockCanBus bus(c);
   ASSERT_TRUE(bus.configure() && bus.start());
   CanPoseSink sink(bus, {{1, core::RotationConvention::intrinsic_zyx}, 1'000'000, 1'000'000});
