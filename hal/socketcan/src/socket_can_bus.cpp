@@ -104,6 +104,13 @@ core::Status SocketCanBus::on_start() {
 
 void SocketCanBus::on_stop() noexcept { close_socket(); }
 
+bool SocketCanBus::link_up() const noexcept {
+  ifreq ifr{};
+  std::strncpy(ifr.ifr_name, config_.interface.c_str(), IFNAMSIZ - 1);
+  if (::ioctl(fd_, SIOCGIFFLAGS, &ifr) != 0) return false;  // gone altogether
+  return (ifr.ifr_flags & IFF_UP) != 0;
+}
+
 core::Status SocketCanBus::on_send(const CanFrame& frame, std::int64_t timeout_ns) noexcept {
   if (bus_off_) {
     ++stats_.tx_errors;
@@ -161,6 +168,11 @@ core::Result<CanFrame> SocketCanBus::on_receive(std::int64_t timeout_ns) noexcep
         return fail(make_sys_error(Errc::io_error, err, "socketcan", "receive on %s", config_.interface.c_str()));
       }
       if (core::monotonic_now_ns() >= deadline) {
+        // The kernel reports an interface going down once per socket (sk_err), and a send may
+        // already have taken that report: ask the interface itself before calling it a timeout.
+        if (!link_up()) {
+          return fail(make_error(Errc::disconnected, "socketcan", "interface %s is down", config_.interface.c_str()));
+        }
         ++stats_.timeouts;
         return fail(make_error(Errc::timeout, "socketcan", "no frame on %s within %lld ns", config_.interface.c_str(),
                                static_cast<long long>(timeout_ns)));

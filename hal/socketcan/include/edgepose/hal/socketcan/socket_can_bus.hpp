@@ -43,10 +43,12 @@ class SocketCanBus final : public CanBus {
   /// Errors: invalid_state, disconnected (interface down, bus off; tx_errors), timeout (tx
   /// queue full past the deadline; timeouts and tx_errors), io_error (tx_errors).
   core::Status on_send(const CanFrame& frame, std::int64_t timeout_ns) noexcept override;
-  /// Errors: invalid_state, timeout (counted), disconnected (interface went down; a bus-off
-  /// error frame, counted in bus_off), io_error.
+  /// Errors: invalid_state, timeout (counted), disconnected (interface went down, also when
+  /// found at the deadline; a bus-off error frame, counted in bus_off), io_error.
   core::Result<CanFrame> on_receive(std::int64_t timeout_ns) noexcept override;
   void close_socket() noexcept;
+  /// SIOCGIFFLAGS: is the interface still there and up? (a syscall, no allocation)
+  bool link_up() const noexcept;
 
   Config config_;
   int fd_ = -1;
