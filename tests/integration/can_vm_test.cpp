@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -59,6 +61,38 @@ int run(const std::string& command, std::string& output) {
 
 std::string tail(const std::string& s, std::size_t n = 3000) { return s.size() > n ? s.substr(s.size() - n) : s; }
 
+const char* const kMessages[4] = {"EP_POSITION_XY", "EP_POSITION_Z_STATUS", "EP_ANGLES", "EP_QUATERNION"};
+
+/// Compares every signal of the 50 captured sets with the published poses; value_of(i, k, signal)
+/// is the physical value of `signal` in frame k of set i, as a DBC reader decoded it.
+void check_poses(const std::function<double(int, int, const char*)>& value_of, const char* source) {
+  for (int i = 0; i < kCanVmPoseCount; ++i) {
+    const core::PoseMsg want = can_vm_pose(i);
+    auto value = [&](int k, const char* signal) { return value_of(i, k, signal); };
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(value(k, "Sequence"), static_cast<double>(want.sequence % 256)) << source << ", pose " << i;
+    const Eigen::Vector3d t_mm = want.T_parent_child.translation() * 1000.0;
+    EXPECT_NEAR(value(0, "PosX"), t_mm.x(), 0.05 + 1e-9) << source << ", pose " << i;
+    EXPECT_NEAR(value(0, "PosY"), t_mm.y(), 0.05 + 1e-9) << source << ", pose " << i;
+    EXPECT_NEAR(value(1, "PosZ"), t_mm.z(), 0.05 + 1e-9) << source << ", pose " << i;
+    EXPECT_EQ(value(1, "Status"), static_cast<double>(want.status)) << source << ", pose " << i;
+    EXPECT_EQ(value(1, "DegenerateAxes"), static_cast<double>(want.degenerate_axes));
+    EXPECT_NEAR(value(1, "Quality"), want.quality, 0.0025 + 1e-6);
+    EXPECT_EQ(value(0, "LatencyMs"), std::round(static_cast<double>(want.latency_ns) / 1e6));
+    Eigen::Quaterniond q(want.T_parent_child.linear());
+    if (q.w() < 0) q.coeffs() = -q.coeffs();
+    EXPECT_NEAR(value(3, "QuatW"), q.w(), 0.0000625 + 1e-12) << source << ", pose " << i;
+    EXPECT_NEAR(value(3, "QuatX"), q.x(), 0.0000625 + 1e-12) << source << ", pose " << i;
+    EXPECT_NEAR(value(3, "QuatY"), q.y(), 0.0000625 + 1e-12) << source << ", pose " << i;
+    EXPECT_NEAR(value(3, "QuatZ"), q.z(), 0.0000625 + 1e-12) << source << ", pose " << i;
+    const double d2r = std::numbers::pi / 180.0;
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(value(2, "Angle1") * d2r, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(value(2, "Angle2") * d2r, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(value(2, "Angle3") * d2r, Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+    EXPECT_LT(std::abs(Eigen::AngleAxisd(R.transpose() * want.T_parent_child.linear()).angle()), 3 * 0.005 * d2r + 1e-9);
+  }
+}
+
 TEST(CanVm, SocketCanOnVcanAndTheCandumpCaptureDecodesToThePublishedPoses) {
   const std::string out_dir = EDGEPOSE_CAN_VM_CACHE "/out";
   std::filesystem::remove_all(out_dir);
@@ -93,39 +127,48 @@ TEST(CanVm, SocketCanOnVcanAndTheCandumpCaptureDecodesToThePublishedPoses) {
   EXPECT_EQ(frames.back().id, hb->id);
   EXPECT_EQ(codec::physical_value(*hb->signal("NmtState"), frames.back().data), 4.0) << "stopped last";
 
-  const char* messages[4] = {"EP_POSITION_XY", "EP_POSITION_Z_STATUS", "EP_ANGLES", "EP_QUATERNION"};
-  for (int i = 0; i < kCanVmPoseCount; ++i) {
-    const core::PoseMsg want = can_vm_pose(i);
-    auto value = [&](int k, const char* signal) {
-      const hal::CanFrame& f = frames[1 + 4 * static_cast<std::size_t>(i) + static_cast<std::size_t>(k)];
-      const codec::DbcMessage* m = dbc->message(messages[k]);
-      EXPECT_EQ(f.id, m->id) << "pose " << i << " frame " << k;
-      const codec::DbcSignal* s = m->signal(signal);
-      EXPECT_NE(s, nullptr) << signal;
-      return s ? codec::physical_value(*s, f.data) : std::nan("");
-    };
-    for (int k = 0; k < 4; ++k) EXPECT_EQ(value(k, "Sequence"), static_cast<double>(want.sequence % 256)) << "pose " << i;
-    const Eigen::Vector3d t_mm = want.T_parent_child.translation() * 1000.0;
-    EXPECT_NEAR(value(0, "PosX"), t_mm.x(), 0.05 + 1e-9) << "pose " << i;
-    EXPECT_NEAR(value(0, "PosY"), t_mm.y(), 0.05 + 1e-9) << "pose " << i;
-    EXPECT_NEAR(value(1, "PosZ"), t_mm.z(), 0.05 + 1e-9) << "pose " << i;
-    EXPECT_EQ(value(1, "Status"), static_cast<double>(want.status)) << "pose " << i;
-    EXPECT_EQ(value(1, "DegenerateAxes"), static_cast<double>(want.degenerate_axes));
-    EXPECT_NEAR(value(1, "Quality"), want.quality, 0.0025 + 1e-6);
-    EXPECT_EQ(value(0, "LatencyMs"), std::round(static_cast<double>(want.latency_ns) / 1e6));
-    Eigen::Quaterniond q(want.T_parent_child.linear());
-    if (q.w() < 0) q.coeffs() = -q.coeffs();
-    EXPECT_NEAR(value(3, "QuatW"), q.w(), 0.0000625 + 1e-12) << "pose " << i;
-    EXPECT_NEAR(value(3, "QuatX"), q.x(), 0.0000625 + 1e-12) << "pose " << i;
-    EXPECT_NEAR(value(3, "QuatY"), q.y(), 0.0000625 + 1e-12) << "pose " << i;
-    EXPECT_NEAR(value(3, "QuatZ"), q.z(), 0.0000625 + 1e-12) << "pose " << i;
-    const double d2r = std::numbers::pi / 180.0;
-    const Eigen::Matrix3d R = (Eigen::AngleAxisd(value(2, "Angle1") * d2r, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(value(2, "Angle2") * d2r, Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(value(2, "Angle3") * d2r, Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
-    EXPECT_LT(std::abs(Eigen::AngleAxisd(R.transpose() * want.T_parent_child.linear()).angle()), 3 * 0.005 * d2r + 1e-9);
+  check_poses(
+      [&](int i, int k, const char* signal) {
+        const hal::CanFrame& f = frames[1 + 4 * static_cast<std::size_t>(i) + static_cast<std::size_t>(k)];
+        const codec::DbcMessage* m = dbc->message(kMessages[k]);
+        EXPECT_EQ(f.id, m->id) << "pose " << i << " frame " << k;
+        const codec::DbcSignal* s = m->signal(signal);
+        EXPECT_NE(s, nullptr) << signal;
+        return s ? codec::physical_value(*s, f.data) : std::nan("");
+      },
+      "our DBC reader");
+
+  // The same capture through canmatrix, an independent DBC implementation.
+  const int cm_rc = run(std::string(EDGEPOSE_SOURCE_DIR "/tests/integration/can_dbc_canmatrix.py " EDGEPOSE_CAN_VM_CACHE " "
+                                    EDGEPOSE_SOURCE_DIR "/docs/edgepose.dbc ") + out_dir + "/candump.log 2>/dev/null",
+                        output);
+  if (cm_rc == 77) {
+    std::printf("NOTE: canmatrix cross-check not run: %s\n", output.c_str());
+    return;
   }
+  ASSERT_EQ(cm_rc, 0) << output;
+  std::vector<std::map<std::string, double>> decoded;
+  std::vector<std::string> names;
+  std::istringstream lines(output);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string name, kv;
+    words >> name;
+    std::map<std::string, double> values;
+    while (words >> kv) values[kv.substr(0, kv.find('='))] = std::stod(kv.substr(kv.find('=') + 1));
+    names.push_back(name);
+    decoded.push_back(values);
+  }
+  ASSERT_EQ(decoded.size(), frames.size());
+  check_poses(
+      [&](int i, int k, const char* signal) {
+        const std::size_t row = 1 + 4 * static_cast<std::size_t>(i) + static_cast<std::size_t>(k);
+        EXPECT_EQ(names[row], kMessages[k]);
+        const auto it = decoded[row].find(signal);
+        EXPECT_NE(it, decoded[row].end()) << signal;
+        return it == decoded[row].end() ? std::nan("") : it->second;
+      },
+      "canmatrix");
 }
 
 }  // namespace
