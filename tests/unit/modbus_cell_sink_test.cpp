@@ -47,7 +47,11 @@ class ModbusCellSinkTest : public ::testing::Test {
     const std::array<std::uint16_t, 1> v = {value};
     ASSERT_TRUE(link_->peer_write(static_cast<std::uint16_t>(config_.map.base_address + offset), v));
   }
-  void service() { ASSERT_TRUE(sink_->service(0)); }
+  // The cell reads its command block at most every 5 ms: step past that, as the service thread would.
+  void service() {
+    clock_.advance_ns(5 * kMs);
+    ASSERT_TRUE(sink_->service(0));
+  }
   core::PoseMsg pose(core::PoseStatus status = core::PoseStatus::ok, std::int64_t latency_ns = 1 * kMs) {
     core::PoseMsg p;
     p.status = status;
@@ -266,6 +270,7 @@ TEST_F(ModbusCellSinkTest, LinkDownIsAnErrorAndCounted) {
   make({});
   link_->set_link_down(true);
   EXPECT_FALSE(sink_->publish(pose()));
+  clock_.advance_ns(5 * kMs);
   EXPECT_FALSE(sink_->service(0));
   EXPECT_EQ(sink_->stats().failed, 1u);
   link_->set_link_down(false);

@@ -2,12 +2,12 @@
 # The runtime (board files, backend registry, runner) as a library the tests link, and the CLI.
 add_library(edgepose_runtime src/board_file.cpp src/backend_registry.cpp src/runner.cpp src/cli_args.cpp
             src/odometry_config.cpp src/trajectory_metrics.cpp src/scan_estimator.cpp
-            src/json_line.cpp src/modbus_cell_sink.cpp)
+            src/json_line.cpp src/modbus_cell_sink.cpp src/can_output.cpp)
 add_library(edgepose::runtime ALIAS edgepose_runtime)
 target_include_directories(edgepose_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_replay edgepose::hal_lidar edgepose::est_scan_centroid edgepose::est_lidar_odometry edgepose::hal_codec yaml-cpp)
 target_compile_definitions(edgepose_runtime PRIVATE EDGEPOSE_FIRMWARE_VERSION=${PROJECT_VERSION_MAJOR}*256+${PROJECT_VERSION_MINOR})
-target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_modbus)
+target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_modbus edgepose::hal_socketcan)
 if(EDGEPOSE_HAVE_LIBMODBUS)
   target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_libmodbus)
   target_compile_definitions(edgepose_runtime PRIVATE EDGEPOSE_HAVE_LIBMODBUS=1)

@@ -5,7 +5,12 @@
 #include <filesystem>
 
 #include "edgepose/hal/lidar/pcap_scan_source.hpp"
+#include "can_output.hpp"
 #include "edgepose/hal/modbus/modbus_tcp_server.hpp"
+#include "edgepose/hal/socketcan/udp_can_bus.hpp"
+#if EDGEPOSE_HAVE_SOCKETCAN
+#include "edgepose/hal/socketcan/socket_can_bus.hpp"
+#endif
 #if EDGEPOSE_HAVE_LIBMODBUS
 #include "edgepose/hal/modbus/modbus_rtu_server.hpp"
 #include "edgepose/hal/modbus/modbus_tcp_client.hpp"
@@ -22,6 +27,11 @@ using core::make_error;
 
 namespace {
 constexpr std::uint16_t kFirmwareVersion = EDGEPOSE_FIRMWARE_VERSION;  // major << 8 | minor
+#if EDGEPOSE_HAVE_SOCKETCAN
+constexpr bool kHaveSocketCan = true;
+#else
+constexpr bool kHaveSocketCan = false;
+#endif
 #if EDGEPOSE_HAVE_LIBMODBUS
 constexpr bool kHaveLibmodbus = true;
 #else
@@ -46,8 +56,8 @@ constexpr std::array<BackendInfo, 18> kBackends = {{
     {"modbus-tcp", BackendRole::sink, true, false, ""},
     {"modbus-rtu", BackendRole::sink, kHaveLibmodbus, false, "libmodbus (libmodbus-dev, EDGEPOSE_WITH_LIBMODBUS)"},
     {"modbus-client", BackendRole::sink, kHaveLibmodbus, false, "libmodbus (libmodbus-dev, EDGEPOSE_WITH_LIBMODBUS)"},
-    {"socketcan", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
-    {"can-udp", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
+    {"socketcan", BackendRole::sink, kHaveSocketCan, false, "Linux SocketCAN headers (EDGEPOSE_WITH_SOCKETCAN)"},
+    {"can-udp", BackendRole::sink, true, false, ""},
     {"mavlink-udp", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
 }};
 
@@ -166,6 +176,28 @@ std::unique_ptr<hal::ModbusLink> make_modbus_link(const OutputSpec& spec) {
   c.max_clients = static_cast<std::size_t>(spec.max_clients);
   return std::make_unique<hal::modbus::ModbusTcpServer>(std::move(c));
 }
+
+std::unique_ptr<hal::PoseSink> make_can_output(const OutputSpec& spec, const hal::Clock& clock) {
+  hal::socketcan::CanPoseSink::Config config;
+  config.layout.node_id = static_cast<std::uint8_t>(spec.can.node_id);
+  config.layout.angles = spec.can.angles;
+  config.heartbeat_period_ns = std::int64_t{spec.can.heartbeat_period_ms} * core::kNsPerMs;
+  std::unique_ptr<hal::CanBus> bus;
+#if EDGEPOSE_HAVE_SOCKETCAN
+  if (spec.kind == "socketcan") {
+    hal::socketcan::SocketCanBus::Config c;
+    c.interface = spec.interface_name;
+    bus = std::make_unique<hal::socketcan::SocketCanBus>(std::move(c));
+  }
+#endif
+  if (!bus) {
+    hal::socketcan::UdpCanBus::Config c;
+    if (!spec.address.empty()) c.peer_address = spec.address;
+    c.peer_port = static_cast<std::uint16_t>(spec.port);
+    bus = std::make_unique<hal::socketcan::UdpCanBus>(std::move(c));
+  }
+  return std::make_unique<CanOutput>(std::move(bus), config, clock);
+}
 }  // namespace
 
 core::Result<std::unique_ptr<hal::PoseSink>> make_pose_sink(const OutputSpec& spec, const hal::Clock& clock) {
@@ -179,6 +211,7 @@ core::Result<std::unique_ptr<hal::PoseSink>> make_pose_sink(const OutputSpec& sp
     config.firmware_version = kFirmwareVersion;
     return std::make_unique<ModbusCellSink>(make_modbus_link(spec), config, clock);
   }
+  if (spec.kind == "socketcan" || spec.kind == "can-udp") return make_can_output(spec, clock);
   // An output folder is created here, at configure time, so a fresh checkout runs as is.
   const std::filesystem::path parent = std::filesystem::path(spec.path).parent_path();
   std::error_code ec;

@@ -87,6 +87,17 @@ void parse_handshake(const YAML::Node& node, const std::string& where, ModbusCel
   f.reject_unknown();
 }
 
+CanOutputSpec parse_can(const YAML::Node& node, const std::string& where) {
+  Fields f(node, where);
+  CanOutputSpec c;
+  c.node_id = static_cast<int>(f.count("node_id", 1, 127, 1));
+  c.angles = *core::parse_rotation_convention(
+      f.one_of("angles", {"rotation_vector", "fixed_xyz", "intrinsic_zyx", "intrinsic_zyz"}, false, "intrinsic_zyx"));
+  c.heartbeat_period_ms = static_cast<int>(f.count("heartbeat_period_ms", 0, 60000, 1000));
+  f.reject_unknown();
+  return c;
+}
+
 OutputSpec parse_output(std::size_t index, const YAML::Node& node) {
   Fields f(node, "outputs[" + std::to_string(index) + "]");
   OutputSpec o;
@@ -109,7 +120,10 @@ OutputSpec parse_output(std::size_t index, const YAML::Node& node) {
   o.max_clients = static_cast<int>(f.count("max_clients", 1, 32, 4));
   if (const YAML::Node n = f.get("register_map", false)) o.modbus.map = parse_register_map(n, f.key("register_map"));
   if (const YAML::Node n = f.get("handshake", false)) parse_handshake(n, f.key("handshake"), o.modbus);
+  if (const YAML::Node n = f.get("can", false)) o.can = parse_can(n, f.key("can"));
   f.reject_unknown();
+  if (o.kind == "socketcan" && o.interface_name.empty()) Fields::fail_at(f.key("interface"), "missing (socketcan needs an interface, e.g. can0)");
+  if (o.kind == "can-udp" && o.port == 0) Fields::fail_at(f.key("port"), "missing (can-udp sends to address:port)");
   if (o.kind == "modbus-rtu" && o.device.empty()) Fields::fail_at(f.key("device"), "missing (modbus-rtu needs a serial device)");
   if (o.kind == "modbus-client" && o.address.empty()) Fields::fail_at(f.key("address"), "missing (the PLC's address)");
   if (info->needs_path && o.path.empty()) Fields::fail_at(f.key("path"), "missing (output " + o.kind + " writes a file)");

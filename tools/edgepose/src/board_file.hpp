@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "edgepose/core/result.hpp"
+#include "edgepose/core/rotation.hpp"
 #include "modbus_cell_sink.hpp"
 
 namespace edgepose::tools {
@@ -46,6 +47,13 @@ struct EstimatorSpec {
   std::string config;  ///< lidar-odometry: settings YAML, resolved against the board file
 };
 
+/// CAN outputs (docs/can.md): node id, the angle convention of the angles frame, heartbeat.
+struct CanOutputSpec {
+  int node_id = 1;  ///< 1..127
+  core::RotationConvention angles = core::RotationConvention::intrinsic_zyx;
+  int heartbeat_period_ms = 1000;  ///< 0: no heartbeat
+};
+
 struct OutputSpec {
   std::string kind;    ///< "pose-file", "modbus-tcp", "modbus-rtu", "modbus-client", "socketcan", ...
   std::string path;    ///< pose-file: resolved against the working directory
@@ -59,6 +67,7 @@ struct OutputSpec {
   char parity = 'E';   ///< 'N' | 'E' | 'O'
   int max_clients = 4; ///< modbus-tcp
   ModbusCellConfig modbus;  ///< modbus-*: register map and handshake
+  CanOutputSpec can;        ///< socketcan, can-udp
 };
 
 struct RunnerSpec {

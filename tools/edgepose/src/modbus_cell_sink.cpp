@@ -10,6 +10,7 @@ using codec::CellStatus;
 
 namespace {
 constexpr std::int64_t kHeartbeatPeriodNs = core::kNsPerMs * 1000;  // ROBOT_CELL.md: about 1 Hz
+constexpr std::int64_t kCommandPeriodNs = core::kNsPerMs * 5;
 
 CellStatus cell_status(core::PoseStatus s) noexcept {
   switch (s) {
@@ -59,6 +60,7 @@ core::Status ModbusCellSink::on_start() {
   last_pose_ns_ = 0;
   heartbeat_ns_ = now + kHeartbeatPeriodNs;
   peer_seen_ns_ = now;
+  next_commands_ns_ = now;
   set_bit(out_.state, reg::kStReady, true);
   return write_map();
 }
@@ -177,6 +179,8 @@ core::Status ModbusCellSink::service(std::int64_t poll_timeout_ns) noexcept {
   const core::Status polled = link_->poll(poll_timeout_ns);  // serves peers; the link guards its bank
   std::lock_guard lock(mutex_);
   const std::int64_t now = clock_.now_ns();
+  if (now < next_commands_ns_) return polled;
+  next_commands_ns_ = now + kCommandPeriodNs;
   std::array<std::uint16_t, reg::kCommandCount> block{};
   const core::Status read = link_->read_registers(config_.map.base_address, block);
   if (read) act_on_commands(codec::decode_commands(block), now);

@@ -12,6 +12,7 @@
 #include "edgepose/hal/clock.hpp"
 #include "edgepose/hal/modbus_link.hpp"
 #include "edgepose/hal/pose_sink.hpp"
+#include "serviced_output.hpp"
 
 namespace edgepose::tools {
 
@@ -27,19 +28,21 @@ struct ModbusCellConfig {
 /// Threads: publish() runs on the runner's thread, service() on its service thread; both
 /// take one internal mutex (never held across the link's poll). Nothing allocates after
 /// configure().
-class ModbusCellSink final : public hal::PoseSink {
+class ModbusCellSink final : public hal::PoseSink, public ServicedOutput {
  public:
   ModbusCellSink(std::unique_ptr<hal::ModbusLink> link, ModbusCellConfig config, const hal::Clock& clock);
 
   std::string_view backend() const noexcept override { return link_->backend(); }
   hal::SinkStats stats() const noexcept override;
 
-  /// Serves peers for up to poll_timeout_ns, then acts on the command registers (trigger,
+  /// Serves peers for up to poll_timeout_ns; then, at most every 5 ms (a client-mode link
+  /// reaches the PLC over the network for this), acts on the command registers (trigger,
   /// ack, clear, next object), trigger timeouts, heartbeats and the pose-age watchdog.
   /// Errors: invalid_state (not running), the link's poll/read/write errors (counted).
-  core::Status service(std::int64_t poll_timeout_ns) noexcept;
+  core::Status service(std::int64_t poll_timeout_ns) noexcept override;
+  bool waits_in_service() const noexcept override { return true; }
   /// Runner counters shown in the health registers.
-  void set_health(const codec::CellHealth& health) noexcept;
+  void set_health(const codec::CellHealth& health) noexcept override;
   hal::ModbusLink& link() noexcept { return *link_; }
 
  private:
@@ -68,6 +71,7 @@ class ModbusCellSink final : public hal::PoseSink {
   std::int64_t last_pose_ns_ = 0;   // when the shown usable pose was published; 0: none
   std::int64_t heartbeat_ns_ = 0;   // next heartbeat_out increment
   std::int64_t peer_seen_ns_ = 0;   // last change of heartbeat_in
+  std::int64_t next_commands_ns_ = 0;  // next read of the command block
 };
 
 }  // namespace edgepose::tools

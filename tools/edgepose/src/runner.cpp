@@ -44,7 +44,7 @@ core::Result<std::unique_ptr<Runner>> Runner::build(const Board& board) {
     auto sink = make_pose_sink(out, runner->clock_);
     if (!sink) return fail(named("output", out.kind, sink.error()));
     if (auto ok = (*sink)->configure(); !ok) return fail(named("output", out.kind, ok.error()));
-    if (auto* cell = dynamic_cast<ModbusCellSink*>(sink->get())) runner->cells_.push_back(cell);
+    if (auto* serviced = dynamic_cast<ServicedOutput*>(sink->get())) runner->serviced_.push_back(serviced);
     runner->sinks_.push_back(std::move(*sink));
   }
   return runner;
@@ -76,8 +76,13 @@ std::uint64_t Runner::publish_status(core::PoseStatus status) noexcept {
 void Runner::serve(const std::atomic<bool>& done) noexcept {
   constexpr std::int64_t kPollNs = 2 * core::kNsPerMs;
   while (!done.load()) {
-    for (ModbusCellSink* cell : cells_) (void)cell->service(kPollNs);  // errors are the link's counters
-    if (cells_.empty()) clock_.sleep_until_ns(clock_.now_ns() + kPollNs);
+    const std::int64_t round_end = clock_.now_ns() + kPollNs;
+    bool waited = false;
+    for (ServicedOutput* out : serviced_) {
+      (void)out->service(kPollNs);  // failures are the outputs' own counters
+      waited = waited || out->waits_in_service();
+    }
+    if (!waited) clock_.sleep_until_ns(round_end);
     if (const auto stalled = watchdog_.check(clock_.now_ns())) (void)publish_status(*stalled);
   }
 }
@@ -126,7 +131,7 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
                                    static_cast<std::uint32_t>(source_->stats().timeouts),
                                    static_cast<std::uint32_t>(source_->stats().corrupt),
                                    static_cast<std::uint32_t>(watchdog_.trips())};
-    for (ModbusCellSink* cell : cells_) cell->set_health(health);
+    for (ServicedOutput* out : serviced_) out->set_health(health);
   };
 
   watchdog_.progress(clock_.now_ns(), StallWatchdog::Phase::acquiring);

@@ -13,6 +13,7 @@
 #include "edgepose/hal/pose_sink.hpp"
 #include "edgepose/hal/scan_source.hpp"
 #include "scan_estimator.hpp"
+#include "serviced_output.hpp"
 #include "stall_watchdog.hpp"
 
 namespace edgepose::tools {
@@ -55,7 +56,7 @@ class Runner {
   std::unique_ptr<hal::ScanSource> source_;
   std::unique_ptr<ScanEstimator> estimator_;
   std::vector<std::unique_ptr<hal::PoseSink>> sinks_;
-  std::vector<ModbusCellSink*> cells_;  // the sinks that serve a handshake (owned by sinks_)
+  std::vector<ServicedOutput*> serviced_;  // sinks with work of their own (owned by sinks_)
   std::mutex sinks_mutex_;              // guards publishing, sequence_ and last_frames_
   std::uint64_t sequence_ = 0;
   core::PoseMsg last_frames_;  // frame names for status-only messages
