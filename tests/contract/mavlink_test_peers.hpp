@@ -97,10 +97,16 @@ class SocatPtyPair {
     throw std::runtime_error("socat did not create " + a_ + " and " + b_ + " in 5 s (is socat installed?)");
   }
   ~SocatPtyPair() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGTERM);
-      ::waitpid(pid_, nullptr, 0);
+    if (pid_ <= 0) return;
+    // socat once sat on a caught SIGTERM for minutes (1 in about 30 runs of these tests, it had
+    // data for a full pty): give it 1 s, then SIGKILL, so a test never hangs on exit.
+    ::kill(pid_, SIGTERM);
+    for (int i = 0; i < 100; ++i) {
+      if (::waitpid(pid_, nullptr, WNOHANG) == pid_) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
   }
   SocatPtyPair(const SocatPtyPair&) = delete;
   SocatPtyPair& operator=(const SocatPtyPair&) = delete;
