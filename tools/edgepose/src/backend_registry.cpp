@@ -6,6 +6,7 @@
 
 #include "edgepose/hal/lidar/pcap_scan_source.hpp"
 #include "can_output.hpp"
+#include "edgepose/hal/mavlink/mavlink_pose_sink.hpp"
 #include "edgepose/hal/modbus/modbus_tcp_server.hpp"
 #include "edgepose/hal/socketcan/udp_can_bus.hpp"
 #if EDGEPOSE_HAVE_SOCKETCAN
@@ -40,7 +41,7 @@ constexpr bool kHaveLibmodbus = false;
 
 // The single list of backend names. Known-but-not-built entries let a board for real hardware
 // validate on any machine, and make `edgepose run` say what is missing instead of "unknown".
-constexpr std::array<BackendInfo, 18> kBackends = {{
+constexpr std::array<BackendInfo, 19> kBackends = {{
     {"replay-kitti", BackendRole::scan, true, true, ""},
     {"replay-pcd", BackendRole::scan, true, true, ""},
     {"replay-ply", BackendRole::scan, true, true, ""},
@@ -58,7 +59,8 @@ constexpr std::array<BackendInfo, 18> kBackends = {{
     {"modbus-client", BackendRole::sink, kHaveLibmodbus, false, "libmodbus (libmodbus-dev, EDGEPOSE_WITH_LIBMODBUS)"},
     {"socketcan", BackendRole::sink, kHaveSocketCan, false, "Linux SocketCAN headers (EDGEPOSE_WITH_SOCKETCAN)"},
     {"can-udp", BackendRole::sink, true, false, ""},
-    {"mavlink-udp", BackendRole::sink, false, false, "the robot-cell outputs (issue 4)"},
+    {"mavlink-udp", BackendRole::sink, true, false, ""},
+    {"mavlink-serial", BackendRole::sink, true, false, ""},
 }};
 
 bool role_matches(BackendRole have, BackendRole want) {
@@ -198,6 +200,27 @@ std::unique_ptr<hal::PoseSink> make_can_output(const OutputSpec& spec, const hal
   }
   return std::make_unique<CanOutput>(std::move(bus), config, clock);
 }
+
+std::unique_ptr<hal::PoseSink> make_mavlink_output(const OutputSpec& spec, const hal::Clock& clock) {
+  hal::mavlink::MavlinkOptions options;
+  options.system_id = static_cast<std::uint8_t>(spec.mavlink.system_id);
+  options.component_id = static_cast<std::uint8_t>(spec.mavlink.component_id);
+  options.message = spec.mavlink.odometry ? hal::mavlink::PoseMessage::odometry
+                                          : hal::mavlink::PoseMessage::vision_position_estimate;
+  options.heartbeat_period_ns = std::int64_t{spec.mavlink.heartbeat_period_ms} * core::kNsPerMs;
+  if (spec.kind == "mavlink-serial") {
+    hal::mavlink::MavlinkSerialPoseSink::Config c;
+    c.mavlink = options;
+    c.serial.device = spec.device;
+    c.serial.baud = static_cast<std::uint32_t>(spec.baud);
+    return std::make_unique<hal::mavlink::MavlinkSerialPoseSink>(c, &clock);
+  }
+  hal::mavlink::MavlinkUdpPoseSink::Config c;
+  c.mavlink = options;
+  if (!spec.address.empty()) c.udp.peer_address = spec.address;
+  c.udp.peer_port = static_cast<std::uint16_t>(spec.port);
+  return std::make_unique<hal::mavlink::MavlinkUdpPoseSink>(c, &clock);
+}
 }  // namespace
 
 core::Result<std::unique_ptr<hal::PoseSink>> make_pose_sink(const OutputSpec& spec, const hal::Clock& clock) {
@@ -212,6 +235,7 @@ core::Result<std::unique_ptr<hal::PoseSink>> make_pose_sink(const OutputSpec& sp
     return std::make_unique<ModbusCellSink>(make_modbus_link(spec), config, clock);
   }
   if (spec.kind == "socketcan" || spec.kind == "can-udp") return make_can_output(spec, clock);
+  if (spec.kind.starts_with("mavlink-")) return make_mavlink_output(spec, clock);
   // An output folder is created here, at configure time, so a fresh checkout runs as is.
   const std::filesystem::path parent = std::filesystem::path(spec.path).parent_path();
   std::error_code ec;

@@ -98,6 +98,17 @@ CanOutputSpec parse_can(const YAML::Node& node, const std::string& where) {
   return c;
 }
 
+MavlinkOutputSpec parse_mavlink(const YAML::Node& node, const std::string& where) {
+  Fields f(node, where);
+  MavlinkOutputSpec m;
+  m.system_id = static_cast<int>(f.count("system_id", 1, 255, 1));
+  m.component_id = static_cast<int>(f.count("component_id", 1, 255, 197));
+  m.odometry = f.one_of("message", {"odometry", "vision_position_estimate"}, false, "odometry") == "odometry";
+  m.heartbeat_period_ms = static_cast<int>(f.count("heartbeat_period_ms", 0, 60000, 1000));
+  f.reject_unknown();
+  return m;
+}
+
 OutputSpec parse_output(std::size_t index, const YAML::Node& node) {
   Fields f(node, "outputs[" + std::to_string(index) + "]");
   OutputSpec o;
@@ -110,20 +121,22 @@ OutputSpec parse_output(std::size_t index, const YAML::Node& node) {
   o.format = f.one_of("format", {"csv", "kitti"}, false, "csv");
   o.address = f.string("address", false);
   // Modbus's registered port unless set; 0 asks the system for a free one (tests).
-  o.port = static_cast<int>(f.count("port", 0, 65535, o.kind.starts_with("modbus-") ? 502 : 0));
+  o.port = static_cast<int>(f.count("port", 0, 65535, o.kind.starts_with("modbus-") ? 502 : o.kind == "mavlink-udp" ? 14550 : 0));
   o.unit_id = static_cast<int>(f.count("unit_id", 0, 247, 1));
   o.interface_name = f.string("interface", false);
   o.device = f.string("device", false);
-  o.baud = static_cast<int>(f.count("baud", 300, 4000000, 19200));
+  o.baud = static_cast<int>(f.count("baud", 300, 4000000, o.kind == "mavlink-serial" ? 921600 : 19200));
   const std::string parity = f.one_of("parity", {"none", "even", "odd"}, false, "even");
   o.parity = parity == "none" ? 'N' : parity == "even" ? 'E' : 'O';
   o.max_clients = static_cast<int>(f.count("max_clients", 1, 32, 4));
   if (const YAML::Node n = f.get("register_map", false)) o.modbus.map = parse_register_map(n, f.key("register_map"));
   if (const YAML::Node n = f.get("handshake", false)) parse_handshake(n, f.key("handshake"), o.modbus);
   if (const YAML::Node n = f.get("can", false)) o.can = parse_can(n, f.key("can"));
+  if (const YAML::Node n = f.get("mavlink", false)) o.mavlink = parse_mavlink(n, f.key("mavlink"));
   f.reject_unknown();
   if (o.kind == "socketcan" && o.interface_name.empty()) Fields::fail_at(f.key("interface"), "missing (socketcan needs an interface, e.g. can0)");
   if (o.kind == "can-udp" && o.port == 0) Fields::fail_at(f.key("port"), "missing (can-udp sends to address:port)");
+  if (o.kind == "mavlink-serial" && o.device.empty()) Fields::fail_at(f.key("device"), "missing (mavlink-serial needs a serial device)");
   if (o.kind == "modbus-rtu" && o.device.empty()) Fields::fail_at(f.key("device"), "missing (modbus-rtu needs a serial device)");
   if (o.kind == "modbus-client" && o.address.empty()) Fields::fail_at(f.key("address"), "missing (the PLC's address)");
   if (info->needs_path && o.path.empty()) Fields::fail_at(f.key("path"), "missing (output " + o.kind + " writes a file)");

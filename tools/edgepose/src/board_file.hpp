@@ -54,6 +54,14 @@ struct CanOutputSpec {
   int heartbeat_period_ms = 1000;  ///< 0: no heartbeat
 };
 
+/// MAVLink outputs (docs/mavlink.md).
+struct MavlinkOutputSpec {
+  int system_id = 1;       ///< usually the vehicle's (the autopilot's sysid)
+  int component_id = 197;  ///< MAV_COMP_ID_VISUAL_INERTIAL_ODOMETRY
+  bool odometry = true;    ///< ODOMETRY (331); false: VISION_POSITION_ESTIMATE (102)
+  int heartbeat_period_ms = 1000;
+};
+
 struct OutputSpec {
   std::string kind;    ///< "pose-file", "modbus-tcp", "modbus-rtu", "modbus-client", "socketcan", ...
   std::string path;    ///< pose-file: resolved against the working directory
@@ -68,6 +76,7 @@ struct OutputSpec {
   int max_clients = 4; ///< modbus-tcp
   ModbusCellConfig modbus;  ///< modbus-*: register map and handshake
   CanOutputSpec can;        ///< socketcan, can-udp
+  MavlinkOutputSpec mavlink;  ///< mavlink-udp, mavlink-serial
 };
 
 struct RunnerSpec {
