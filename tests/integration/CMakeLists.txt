@@ -11,3 +11,11 @@ add_dependencies(integration_cli edgepose)
 edgepose_test(integration_odometry_cli LABEL integration SOURCES odometry_cli_test.cpp cli_process.cpp DEPS edgepose_test_support)
 target_compile_definitions(integration_odometry_cli PRIVATE EDGEPOSE_CLI_EMULATOR="${cli_emulator}")
 add_dependencies(integration_odometry_cli edgepose)
+if(EDGEPOSE_HAVE_LIBMODBUS)
+  # pymodbus, mbpoll and socat against `edgepose run` (tools/setup/host_packages.txt).
+  find_package(nlohmann_json 3 REQUIRED)
+  edgepose_test(integration_robot_cell LABEL integration SOURCES robot_cell_test.cpp cli_process.cpp
+                DEPS edgepose::hal_codec edgepose_modbus_test_peer edgepose_test_support nlohmann_json::nlohmann_json)
+  target_compile_definitions(integration_robot_cell PRIVATE EDGEPOSE_CLI_EMULATOR="${cli_emulator}")
+  add_dependencies(integration_robot_cell edgepose)
+endif()

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 
 namespace edgepose::test {
 
@@ -21,9 +22,10 @@ std::vector<std::string> command_line(const std::vector<std::string>& args) {
   argv.insert(argv.end(), args.begin(), args.end());
   return argv;
 }
-}  // namespace
 
-CliResult run_cli(const std::vector<std::string>& args, int deadline_ms, int signal_after_ms, const std::string& cwd) {
+// Runs the CLI until it exits or the deadline; SIGTERM once should_signal(elapsed ms) is true.
+CliResult run_child(const std::vector<std::string>& args, int deadline_ms, const std::function<bool(long long)>& should_signal,
+                    const std::string& cwd) {
   int out_pipe[2];
   int err_pipe[2];
   if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) return {};
@@ -53,7 +55,7 @@ CliResult run_cli(const std::vector<std::string>& args, int deadline_ms, int sig
   while (out_open || err_open) {
     const auto elapsed =
         std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0).count();
-    if (!signalled && signal_after_ms >= 0 && elapsed >= signal_after_ms) {
+    if (!signalled && should_signal(elapsed)) {
       kill(pid, SIGTERM);
       signalled = true;
     }
@@ -82,6 +84,16 @@ CliResult run_cli(const std::vector<std::string>& args, int deadline_ms, int sig
   if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
   return result;
+}
+}  // namespace
+
+CliResult run_cli(const std::vector<std::string>& args, int deadline_ms, int signal_after_ms, const std::string& cwd) {
+  return run_child(args, deadline_ms, [&](long long ms) { return signal_after_ms >= 0 && ms >= signal_after_ms; }, cwd);
+}
+
+CliResult run_cli_until(const std::vector<std::string>& args, const std::atomic<bool>& terminate, int deadline_ms,
+                        const std::string& cwd) {
+  return run_child(args, deadline_ms, [&](long long) { return terminate.load(); }, cwd);
 }
 
 int line_count(const std::string& s) {

@@ -3,6 +3,7 @@
 // collects its exit code, stdout and stderr, with a deadline so a hang fails instead of blocking.
 #pragma once
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,10 @@ struct CliResult {
 /// `deadline_ms`. `cwd` empty: the test's working directory.
 CliResult run_cli(const std::vector<std::string>& args, int deadline_ms = 30000, int signal_after_ms = -1,
                   const std::string& cwd = "");
+
+/// Same, sending SIGTERM once `terminate` becomes true (run it on a thread beside a peer).
+CliResult run_cli_until(const std::vector<std::string>& args, const std::atomic<bool>& terminate, int deadline_ms = 60000,
+                        const std::string& cwd = "");
 
 /// Number of lines in s (a final line without '\n' counts).
 int line_count(const std::string& s);

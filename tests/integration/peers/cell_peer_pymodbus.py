@@ -33,9 +33,10 @@ def fail(msg):
 class Cell:
     def __init__(self, client, unit, base):
         self.client, self.unit, self.base = client, unit, base
+        self.count = ENCODING + 1  # until the encoding register says how long the map is
 
-    def read(self, count=52):
-        r = self.client.read_holding_registers(self.base, count, slave=self.unit)
+    def read(self):
+        r = self.client.read_holding_registers(self.base, self.count, slave=self.unit)
         if r.isError():
             fail("read failed: %s" % r)
         return r.registers
@@ -97,10 +98,12 @@ def main():
     ap.add_argument("--mode", choices=["continuous", "triggered"], required=True)
     ap.add_argument("--results", type=int, default=5)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--plc", action="store_true", help="client mode: the map is in a PLC that accepts any write")
     a = ap.parse_args()
 
     if a.serial:
-        client = ModbusSerialClient(port=a.serial, baudrate=a.baud, parity="E", timeout=1)
+        # Parity N on our end: pyserial refuses E/O on a Linux pty, which has no line to frame anyway.
+        client = ModbusSerialClient(port=a.serial, baudrate=a.baud, parity="N", timeout=1)
     else:
         client = ModbusTcpClient("127.0.0.1", port=a.port, timeout=2)
     end = time.monotonic() + 10
@@ -110,12 +113,14 @@ def main():
         time.sleep(0.05)
     cell = Cell(client, a.unit, a.base)
     m = cell.wait(lambda m: m[MAGIC] == 0x4550, "the map (magic 0x4550)")
+    cell.count = POSE + 7 * (1 if (m[ENCODING] >> 5) & 3 == 2 else 2)  # docs/register-map.md
     if (m[ENCODING] >> 8) & 3 != ORDER_NAMES[a.order]:
         fail("encoding register says word order %d, board says %s" % ((m[ENCODING] >> 8) & 3, a.order))
-    # Read-only registers refuse writes with exception 02 (illegal data address).
-    r = client.write_register(a.base + STATUS, 1, slave=a.unit)
-    if not r.isError() or getattr(r, "exception_code", None) != 2:
-        fail("a write to the status register was not refused with exception 02: %s" % r)
+    if not a.plc:
+        # Read-only registers refuse writes with exception 02 (illegal data address).
+        r = client.write_register(a.base + STATUS, 1, slave=a.unit)
+        if not r.isError() or getattr(r, "exception_code", None) != 2:
+            fail("a write to the status register was not refused with exception 02: %s" % r)
 
     out = open(a.out, "w")
     if a.mode == "continuous":
