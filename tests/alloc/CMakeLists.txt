@@ -27,3 +27,9 @@ edgepose_test(alloc_odometry LABEL alloc SOURCES odometry_alloc_test.cpp $<TARGE
 target_compile_definitions(alloc_odometry PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_include_directories(alloc_odometry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(alloc_odometry PRIVATE -UNDEBUG)
+
+edgepose_test(alloc_cell_outputs LABEL alloc SOURCES cell_outputs_alloc_test.cpp $<TARGET_OBJECTS:edgepose_alloc_counter>
+              DEPS edgepose::runtime edgepose::hal_mock edgepose_modbus_test_peer Eigen3::Eigen)
+target_compile_definitions(alloc_cell_outputs PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_include_directories(alloc_cell_outputs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(alloc_cell_outputs PRIVATE -UNDEBUG)
