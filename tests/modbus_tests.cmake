@@ -55,11 +55,18 @@ endif()
 
 # Throughput benchmark (label bench, off by default): ctest -L bench after
 #   cmake --preset host-sim -DEDGEPOSE_BUILD_MODBUS_BENCH=ON && ninja -C build/host-sim bench_modbus_server
-option(EDGEPOSE_BUILD_MODBUS_BENCH "Build the Modbus TCP server benchmark (label bench; needs libmodbus)" OFF)
+option(EDGEPOSE_BUILD_MODBUS_BENCH "Build the Modbus server and robot-cell benchmarks (label bench; needs libmodbus)" OFF)
 if(EDGEPOSE_BUILD_MODBUS_BENCH AND EDGEPOSE_HAVE_LIBMODBUS)
   add_executable(bench_modbus_server bench/modbus_server_bench.cpp)
   target_link_libraries(bench_modbus_server PRIVATE edgepose::hal_modbus edgepose_dep::libmodbus Threads::Threads)
   edgepose_target_defaults(bench_modbus_server)
   add_test(NAME bench_modbus_server COMMAND bench_modbus_server 5)
   set_tests_properties(bench_modbus_server PROPERTIES LABELS bench TIMEOUT 60)
+  # The whole cell path a PLC sees, with a pymodbus server as the peer for the ratio.
+  add_executable(bench_robot_cell bench/robot_cell_bench.cpp)
+  target_link_libraries(bench_robot_cell PRIVATE edgepose::runtime edgepose_modbus_test_peer edgepose_dep::libmodbus Threads::Threads)
+  target_compile_definitions(bench_robot_cell PRIVATE EDGEPOSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  edgepose_target_defaults(bench_robot_cell)
+  add_test(NAME bench_robot_cell COMMAND bench_robot_cell 5)
+  set_tests_properties(bench_robot_cell PROPERTIES LABELS bench TIMEOUT 60)
 endif()
