@@ -69,7 +69,7 @@ int cmd_run(int argc, char** argv) {
     JsonLine j;
     j.add("board", board->name).add("frames", summary->frames).add("published", summary->published)
         .add("usable", summary->usable).add("sink_failures", summary->sink_failures).add("timeouts", summary->timeouts)
-        .add("corrupt", summary->corrupt).add("elapsed_s", summary->elapsed_s).add("end", summary->end_reason);
+        .add("corrupt", summary->corrupt).add("watchdog_trips", summary->watchdog_trips).add("elapsed_s", summary->elapsed_s).add("end", summary->end_reason);
     std::puts(j.str().c_str());
   } else if (!args.flag("--quiet")) {
     std::fprintf(stderr, "edgepose run: stopped (%s) after %llu frames\n", summary->end_reason,
