@@ -30,12 +30,16 @@ estimator:
   kind: scan-centroid
   input: lidar
 outputs:
-  - kind: modbus-tcp
-    address: 192.168.1.20
+  - kind: modbus-tcp          # the cell PLC polls this (docs/register-map.md)
+    address: 192.168.1.20     # the cell network's interface only
     port: 502
     unit_id: 1
-  - kind: socketcan
+    max_clients: 2
+    register_map: {rotation: intrinsic_zyx, length_unit: mm, angle_unit: deg, number_format: float32, word_order: cdab}
+    handshake: {mode: triggered, trigger_timeout_ms: 2000, max_pose_age_ms: 500, peer_heartbeat_timeout_ms: 3000}
+  - kind: socketcan           # bus-off recovery: ip link set can0 type can bitrate 500000 restart-ms 100
     interface: can0
+    can: {node_id: 5, angles: intrinsic_zyx, heartbeat_period_ms: 1000}
 runner:
   status_period_ms: 1000
   acquire_timeout_ms: 200

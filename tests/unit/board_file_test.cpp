@@ -92,6 +92,15 @@ const std::string kSinkAsSource = with("backend: replay-pcd", "backend: pose-fil
 const std::string kNoOutputs = with("outputs:\n  - kind: pose-file\n    path: p.csv\n", "outputs: []\n");
 const std::string kAarch64NoToolchain = with("arch: x86_64", "arch: aarch64");
 const std::string kBadPort = with("    path: scans\n", "    path: scans\n    port: 70000\n");
+const std::string kCell = "  - kind: modbus-tcp\n    port: 1502\n";
+const std::string kBadWordOrder = std::string(kGood) + kCell + "    register_map: {word_order: ABCD}\n";
+const std::string kFloatDecimals = std::string(kGood) + kCell + "    register_map: {position_decimals: 2}\n";
+const std::string kBadHandshake = std::string(kGood) + kCell + "    handshake: {mode: polled}\n";
+const std::string kRtuNoDevice = std::string(kGood) + "  - kind: modbus-rtu\n    baud: 19200\n";
+const std::string kCanNoInterface = std::string(kGood) + "  - kind: socketcan\n";
+const std::string kCanBadNode = std::string(kGood) + "  - kind: can-udp\n    port: 9000\n    can: {node_id: 200}\n";
+const std::string kMavlinkBadMessage = std::string(kGood) + "  - kind: mavlink-udp\n    mavlink: {message: attitude}\n";
+const std::string kWatchdogTooShort = std::string(kGood) + "runner:\n  acquire_timeout_ms: 500\n  watchdog_ms: 400\n";
 
 INSTANTIATE_TEST_SUITE_P(
     Mistakes, BoardFileErrors,
@@ -110,8 +119,55 @@ INSTANTIATE_TEST_SUITE_P(
                       BadBoard{"sink_as_source", kSinkAsSource.c_str(), Errc::invalid_config, "unknown source backend 'pose-file'"},
                       BadBoard{"no_outputs", kNoOutputs.c_str(), Errc::invalid_config, "outputs: expected a non-empty list"},
                       BadBoard{"aarch64_no_toolchain", kAarch64NoToolchain.c_str(), Errc::invalid_config, "toolchain: missing"},
-                      BadBoard{"bad_port", kBadPort.c_str(), Errc::invalid_config, "sources.lidar.port"}),
+                      BadBoard{"bad_port", kBadPort.c_str(), Errc::invalid_config, "sources.lidar.port"},
+                      BadBoard{"bad_word_order", kBadWordOrder.c_str(), Errc::invalid_config,
+                               "outputs[1].register_map.word_order: expected one of abcd|badc|cdab|dcba, got 'ABCD'"},
+                      BadBoard{"float_decimals", kFloatDecimals.c_str(), Errc::invalid_config, "decimals apply to int32/int16 only"},
+                      BadBoard{"bad_handshake", kBadHandshake.c_str(), Errc::invalid_config, "outputs[1].handshake.mode"},
+                      BadBoard{"rtu_no_device", kRtuNoDevice.c_str(), Errc::invalid_config, "outputs[1].device: missing"},
+                      BadBoard{"can_no_interface", kCanNoInterface.c_str(), Errc::invalid_config, "outputs[1].interface: missing"},
+                      BadBoard{"can_bad_node", kCanBadNode.c_str(), Errc::invalid_config, "outputs[1].can.node_id"},
+                      BadBoard{"mavlink_bad_message", kMavlinkBadMessage.c_str(), Errc::invalid_config, "outputs[1].mavlink.message"},
+                      BadBoard{"watchdog_too_short", kWatchdogTooShort.c_str(), Errc::invalid_config,
+                               "runner.watchdog_ms: must exceed runner.acquire_timeout_ms"}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
+
+TEST(BoardFile, CellOutputsReadEveryField) {
+  const std::string path = test::scratch_dir("board-cell") + "/board.yaml";
+  test::write_bytes(path, std::string(kGood) +
+                              "  - kind: modbus-tcp\n    address: 127.0.0.1\n    port: 0\n    unit_id: 7\n"
+                              "    register_map: {rotation: intrinsic_zyz, length_unit: m, angle_unit: rad, number_format: int16,"
+                              " word_order: dcba, position_decimals: 3, rotation_decimals: 4, base_address: 100}\n"
+                              "    handshake: {mode: triggered, trigger_timeout_ms: 900, max_pose_age_ms: 250, peer_heartbeat_timeout_ms: 3000}\n"
+                              "  - kind: mavlink-serial\n    device: /dev/ttyTHS1\n    mavlink: {message: vision_position_estimate}\n");
+  auto b = load_board(path);
+  ASSERT_TRUE(b) << b.error().message();
+  const OutputSpec& m = b->outputs.at(1);
+  EXPECT_EQ(m.port, 0);
+  EXPECT_EQ(m.unit_id, 7);
+  EXPECT_EQ(m.modbus.map.pose.rotation, core::RotationConvention::intrinsic_zyz);
+  EXPECT_EQ(m.modbus.map.pose.length, codec::LengthUnit::m);
+  EXPECT_EQ(m.modbus.map.format, codec::NumberFormat::int16);
+  EXPECT_EQ(m.modbus.map.word_order, codec::WordOrder::dcba);
+  EXPECT_EQ(m.modbus.map.rotation_decimals, 4);
+  EXPECT_EQ(m.modbus.map.base_address, 100);
+  EXPECT_TRUE(m.modbus.triggered);
+  EXPECT_EQ(m.modbus.trigger_timeout_ms, 900);
+  EXPECT_EQ(m.modbus.max_pose_age_ms, 250);
+  const OutputSpec& v = b->outputs.at(2);
+  EXPECT_EQ(v.baud, 921600) << "MAVLink serial default";
+  EXPECT_FALSE(v.mavlink.odometry);
+}
+
+TEST(BoardFile, ModbusDefaultsToItsRegisteredPort) {
+  const std::string path = test::scratch_dir("board-cell-default") + "/board.yaml";
+  test::write_bytes(path, std::string(kGood) + "  - kind: modbus-tcp\n");
+  auto b = load_board(path);
+  ASSERT_TRUE(b) << b.error().message();
+  EXPECT_EQ(b->outputs.at(1).port, 502);
+  EXPECT_EQ(b->outputs.at(1).modbus.map.format, codec::NumberFormat::float32);
+  EXPECT_FALSE(b->outputs.at(1).modbus.triggered);
+}
 
 TEST(BoardFile, AMissingFileIsNotFound) {
   auto b = load_board("/nonexistent/board.yaml");
