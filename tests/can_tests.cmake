@@ -26,11 +26,16 @@ if(EDGEPOSE_HAVE_SOCKETCAN)
   target_include_directories(can_vcan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
   target_link_libraries(can_vcan_tests PRIVATE edgepose::hal_socketcan GTest::gtest GTest::gtest_main)
   edgepose_target_defaults(can_vcan_tests)
-  edgepose_test(integration_can_vm LABEL integration SOURCES integration/can_vm_test.cpp DEPS edgepose::hal_codec)
-  target_include_directories(integration_can_vm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
-  target_compile_definitions(integration_can_vm PRIVATE
-    EDGEPOSE_CAN_VM_CACHE="${CMAKE_BINARY_DIR}/can-vm"
-    EDGEPOSE_CAN_VCAN_TESTS="$<TARGET_FILE:can_vcan_tests>"
-    EDGEPOSE_CAN_CONTRACT_TESTS="$<TARGET_FILE:contract_can_live_bus>")
-  add_dependencies(integration_can_vm can_vcan_tests contract_can_live_bus)
+  # The VM is x86-64 and runs the tests in a chroot onto the host's /usr: a cross build's
+  # binaries cannot run there, so only the host build registers it (the SocketCAN code is the
+  # same source on every architecture; the aarch64 build compiles it and can_vcan_tests).
+  if(NOT CMAKE_CROSSCOMPILING)
+    edgepose_test(integration_can_vm LABEL integration SOURCES integration/can_vm_test.cpp DEPS edgepose::hal_codec)
+    target_include_directories(integration_can_vm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+    target_compile_definitions(integration_can_vm PRIVATE
+      EDGEPOSE_CAN_VM_CACHE="${CMAKE_BINARY_DIR}/can-vm"
+      EDGEPOSE_CAN_VCAN_TESTS="$<TARGET_FILE:can_vcan_tests>"
+      EDGEPOSE_CAN_CONTRACT_TESTS="$<TARGET_FILE:contract_can_live_bus>")
+    add_dependencies(integration_can_vm can_vcan_tests contract_can_live_bus)
+  endif()
 endif()

@@ -16,6 +16,10 @@ if(EDGEPOSE_HAVE_LIBMODBUS)
   find_package(nlohmann_json 3 REQUIRED)
   edgepose_test(integration_robot_cell LABEL integration SOURCES robot_cell_test.cpp cli_process.cpp
                 DEPS edgepose::hal_codec edgepose_modbus_test_peer edgepose_test_support nlohmann_json::nlohmann_json)
-  target_compile_definitions(integration_robot_cell PRIVATE EDGEPOSE_CLI_EMULATOR="${cli_emulator}")
+  target_compile_definitions(integration_robot_cell PRIVATE EDGEPOSE_CLI_EMULATOR="${cli_emulator}"
+                             EDGEPOSE_CELL_TEST_CACHE="${CMAKE_CURRENT_BINARY_DIR}")
+  if(cli_emulator)
+    target_compile_definitions(integration_robot_cell PRIVATE EDGEPOSE_CELL_TEST_UNDER_EMULATION)
+  endif()
   add_dependencies(integration_robot_cell edgepose)
 endif()

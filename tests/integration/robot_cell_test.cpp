@@ -6,7 +6,10 @@
 // taken from the pose-file output of the same run.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <atomic>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -55,13 +58,33 @@ std::vector<EstimatedPose> read_csv(const std::string& path) {
   return rows;
 }
 
-// A simulated tunnel flight shared by every case (the odometry rotates, so each rotation
-// convention gets values worth checking).
+#ifdef EDGEPOSE_CELL_TEST_UNDER_EMULATION
+// Under qemu-user the odometry takes about a second a sweep and the simulator a second to
+// write one: the cell, not the estimator, is under test here, so the emulated build uses the
+// placeholder estimator on a shorter flight (3 s at 20 Hz).
+constexpr const char* kEstimator = "scan-centroid";
+constexpr const char* kSweeps = "60";
+constexpr int kTriggerTimeoutMs = 20000;
+#else
+constexpr const char* kEstimator = "lidar-odometry";
+constexpr const char* kSweeps = "120";
+constexpr int kTriggerTimeoutMs = 2000;
+#endif
+
+// A simulated tunnel flight shared by every case and every test process (the odometry rotates,
+// so each rotation convention gets values worth checking). Written once into the build tree:
+// a process that finds it missing writes a private copy and renames it into place.
 const std::string& tunnel_sequence() {
   static const std::string dir = [] {
-    const std::string d = scratch_dir("robot-cell-seq") + "/seq";
-    const CliResult sim = run_cli({"tunnel-sim", "--preset", "features", "--sweeps", "120", "--out", d}, 120000);
-    EXPECT_EQ(sim.exit_code, 0) << sim.err;
+    const std::string d = std::string(EDGEPOSE_CELL_TEST_CACHE) + "/robot-cell-seq";
+    if (!std::filesystem::exists(d)) {
+      const std::string tmp = d + ".tmp" + std::to_string(getpid());
+      const CliResult sim = run_cli({"tunnel-sim", "--preset", "features", "--sweeps", kSweeps, "--out", tmp}, 300000);
+      EXPECT_EQ(sim.exit_code, 0) << sim.err;
+      std::error_code ec;
+      std::filesystem::rename(tmp, d, ec);  // another process may have won: its copy is the same
+      std::filesystem::remove_all(tmp, ec);
+    }
     return d + "/velodyne";
   }();
   return dir;
@@ -93,14 +116,15 @@ std::string board_yaml(const CellCase& c, const std::string& output_lines) {
   std::ostringstream y;
   y << "board: cell-test\narch: x86_64\n"
     << "sources:\n  lidar:\n    backend: replay-kitti\n    path: " << tunnel_sequence() << "\n    rate_hz: 20\n"
-    << "estimator:\n  kind: lidar-odometry\n  input: lidar\n"
+    << "estimator:\n  kind: " << kEstimator << "\n  input: lidar\n"
     << "outputs:\n  - kind: pose-file\n    path: poses.csv\n    format: csv\n"
     << output_lines
     << "    register_map: {rotation: " << core::to_string(c.rotation) << ", length_unit: " << c.length_unit
     << ", angle_unit: " << c.angle_unit << ", number_format: " << codec::to_string(c.format)
     << ", word_order: " << codec::to_string(c.order) << ", position_decimals: " << c.position_decimals
     << ", rotation_decimals: " << c.rotation_decimals << "}\n"
-    << "    handshake: {mode: " << (c.triggered ? "triggered" : "continuous") << ", max_pose_age_ms: 2000}\n"
+    << "    handshake: {mode: " << (c.triggered ? "triggered" : "continuous")
+    << ", max_pose_age_ms: 2000, trigger_timeout_ms: " << kTriggerTimeoutMs << "}\n"
     << "runner:\n  status_period_ms: 1000\n  acquire_timeout_ms: 1000\n";
   return y.str();
 }
