@@ -10,7 +10,7 @@ target_compile_definitions(edgepose_runtime PRIVATE EDGEPOSE_FIRMWARE_VERSION=${
 target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_modbus edgepose::hal_socketcan edgepose::hal_mavlink)
 if(EDGEPOSE_HAVE_LIBMODBUS)
   target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_libmodbus)
-  target_compile_definitions(edgepose_runtime PRIVATE EDGEPOSE_HAVE_LIBMODBUS=1)
+  target_compile_definitions(edgepose_runtime PUBLIC EDGEPOSE_HAVE_LIBMODBUS=1)
 endif()
 edgepose_target_defaults(edgepose_runtime)
 
