@@ -11,3 +11,7 @@ add_dependencies(integration_cli edgepose)
 edgepose_test(integration_odometry_cli LABEL integration SOURCES odometry_cli_test.cpp cli_process.cpp DEPS edgepose_test_support)
 target_compile_definitions(integration_odometry_cli PRIVATE EDGEPOSE_CLI_EMULATOR="${cli_emulator}")
 add_dependencies(integration_odometry_cli edgepose)
+edgepose_test(integration_bus_monitor LABEL integration SOURCES bus_monitor_test.cpp cli_process.cpp
+              DEPS edgepose_test_support edgepose::runtime)
+target_compile_definitions(integration_bus_monitor PRIVATE EDGEPOSE_CLI_EMULATOR="${cli_emulator}")
+add_dependencies(integration_bus_monitor edgepose)
