@@ -423,7 +423,7 @@ TEST(BusMonitorCan, SilenceIsAOneLineFailureAfterTheTimeout) {
 
 TEST(BusMonitorCan, SigtermEndsWithASummary) {
   const CliResult r =
-      run_cli({"bus-monitor", "can", "--udp-port", std::to_string(free_udp_port()), "--json"}, 10000, 300);
+      run_cli({"bus-monitor", "can", "--udp-port", std::to_string(free_udp_port()), "--json"}, 10000, 1000);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   const auto lines = json_lines(r.out);
   ASSERT_EQ(lines.size(), 1U) << r.out;

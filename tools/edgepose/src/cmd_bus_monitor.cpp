@@ -208,7 +208,6 @@ int monitor_modbus(const CliArgs& args, const Common& common) {
   };
   if (!check_identity()) return kExitFailure;
 
-  install_signal_handlers();
   std::uint64_t items = 0;
   std::int64_t next_ns = core::monotonic_now_ns();
   while (!g_stop.load()) {
@@ -298,7 +297,6 @@ int monitor_can(const CliArgs& args, const Common& common) {
   layout.node_id = static_cast<std::uint8_t>(node);
   codec::CanPoseDecoder decoder(layout);
   CanSummary sum;
-  install_signal_handlers();
   const std::int64_t timeout_ns = static_cast<std::int64_t>(common.timeout_ms) * core::kNsPerMs;
   std::int64_t last_item_ns = core::monotonic_now_ns();
   std::uint64_t items = 0;
@@ -435,7 +433,6 @@ int monitor_mavlink(const CliArgs& args, const Common& common) {
   std::uint64_t bytes = 0;
   std::uint64_t items = 0;
   bool done = false;
-  install_signal_handlers();
   const std::int64_t timeout_ns = static_cast<std::int64_t>(common.timeout_ms) * core::kNsPerMs;
   std::int64_t last_item_ns = core::monotonic_now_ns();
   while (!done && !g_stop.load()) {
@@ -493,6 +490,7 @@ int monitor_mavlink(const CliArgs& args, const Common& common) {
 }  // namespace
 
 int cmd_bus_monitor(int argc, char** argv) {
+  install_signal_handlers();  // first: a signal during set-up must still end with a summary, not kill
   const std::string bus = argc >= 3 ? argv[2] : "";
   if (bus == "--help" || bus == "-h") {
     std::printf("%s%s\n", kUsage, kHelp);
