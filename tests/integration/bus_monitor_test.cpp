@@ -558,7 +558,7 @@ TEST(BusMonitorUsage, ErrorsAreOneLineAndExitTwo) {
       {{"bus-monitor", "modbus"}, "--address"},
       {{"bus-monitor", "modbus", "--address", "127.0.0.1", "--udp-port", "5"}, "unknown option --udp-port"},
       {{"bus-monitor", "modbus", "--address", "127.0.0.1", "--port", "70000"}, "--port"},
-      {{"bus-monitor", "modbus", "--address", "not-an-ip", "--count", "1"}, "not-an-ip"},
+      {{"bus-monitor", "modbus", "--address", "not-an-ip", "--count", "1"}, kHaveLibmodbus ? "not-an-ip" : "not built"},
       {{"bus-monitor", "can"}, "one of --udp-port"},
       {{"bus-monitor", "can", "--udp-port", "5", "--interface", "can0"}, "one of --udp-port"},
       {{"bus-monitor", "can", "--udp-port", "x"}, "--udp-port"},

@@ -133,7 +133,7 @@ std::string error_text(const core::Error& e) {
 }
 
 /// Waits until `deadline_ns` (host monotonic) or a stop signal.
-void sleep_until(std::int64_t deadline_ns) {
+[[maybe_unused]] void sleep_until(std::int64_t deadline_ns) {  // modbus only
   while (!g_stop.load()) {
     const std::int64_t left = deadline_ns - core::monotonic_now_ns();
     if (left <= 0) return;
@@ -149,7 +149,6 @@ int monitor_modbus(const CliArgs& args, const Common& common) {
   std::uint64_t unit = 1;
   std::uint64_t base = 0;
   std::uint64_t period_ms = 200;
-  std::uint64_t timeout_ms = common.timeout_ms == 0 ? 500 : common.timeout_ms;
   constexpr std::uint64_t kMaxBase = 65536 - 52;  // the largest map (float32/int32) must fit below 65536
   if (!read_number(args, "--port", 1, 65535, port, error) || !read_number(args, "--unit", 0, 255, unit, error) ||
       !read_number(args, "--base", 0, kMaxBase, base, error) ||
@@ -158,6 +157,7 @@ int monitor_modbus(const CliArgs& args, const Common& common) {
   }
   if (!args.option("--address")) return usage_error("modbus", "--address A (the Modbus TCP server, IPv4) is required");
 #if EDGEPOSE_HAVE_LIBMODBUS
+  const std::uint64_t timeout_ms = common.timeout_ms == 0 ? 500 : common.timeout_ms;
   const std::string address = *args.option("--address");
   hal::modbus::ModbusTcpClient::Config c;
   c.host = address;
