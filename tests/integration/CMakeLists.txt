@@ -24,6 +24,6 @@ if(EDGEPOSE_HAVE_LIBMODBUS)
   add_dependencies(integration_robot_cell edgepose)
 endif()
 edgepose_test(integration_bus_monitor LABEL integration SOURCES bus_monitor_test.cpp cli_process.cpp
-              DEPS edgepose_test_support edgepose::runtime)
+              DEPS edgepose_test_support edgepose::runtime edgepose_modbus_test_peer)
 target_compile_definitions(integration_bus_monitor PRIVATE EDGEPOSE_CLI_EMULATOR="${cli_emulator}")
 add_dependencies(integration_bus_monitor edgepose)

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "cli_process.hpp"
+#include "modbus_test_peer.hpp"
 #include "edgepose/codec/can_pose_codec.hpp"
 #include "edgepose/codec/mavlink_frame.hpp"
 #include "edgepose/codec/modbus_register_map.hpp"
@@ -56,19 +57,7 @@ void expect_one_line_failure(const CliResult& r, int code, const std::string& mu
   EXPECT_NE(r.err.find(must_mention), std::string::npos) << r.err;
 }
 
-/// A UDP port that was free a moment ago (the monitor binds it; the race with other tests on
-/// loopback is negligible).
-std::uint16_t free_udp_port() {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof a;
-  EXPECT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  EXPECT_EQ(getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len), 0);
-  close(fd);
-  return ntohs(a.sin_port);
-}
+using modbus::free_udp_port;
 
 /// A connected UDP socket to 127.0.0.1:port, for probes and garbage.
 class UdpSender {

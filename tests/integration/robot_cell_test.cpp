@@ -289,5 +289,75 @@ TEST(ModbusClientCell, EdgeposeWritesTheMapIntoAPlc) {
   expect_peer_saw_the_estimates(dir + "/results.jsonl", dir + "/poses.csv", c, 5);
 }
 
+// CAN-over-UDP and MAVLink outputs of the same kind of run, decoded by `edgepose bus-monitor`:
+// every pose a monitor decoded is an estimate of the run (CAN: 0.1 mm steps; MAVLink: FRD).
+std::vector<nlohmann::json> json_items(const std::string& out, const std::string& type) {
+  std::vector<nlohmann::json> items;
+  std::istringstream in(out);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] != '{') continue;
+    nlohmann::json j = nlohmann::json::parse(line);
+    if (j.value("type", "") == type) items.push_back(j);
+  }
+  return items;
+}
+
+bool matches_an_estimate(const std::vector<EstimatedPose>& estimates, const Eigen::Vector3d& p, double tol) {
+  for (const EstimatedPose& e : estimates) {
+    if ((e.T.translation() - p).cwiseAbs().maxCoeff() < tol) return true;
+  }
+  return false;
+}
+
+TEST(CanAndMavlinkCell, BusMonitorDecodesWhatTheRunPublished) {
+  const std::string dir = scratch_dir("robot-cell-can-mavlink");
+  const std::uint16_t can_port = modbus::free_udp_port();
+  const std::uint16_t mav_port = modbus::free_udp_port();
+  std::string yaml = board_yaml(kDefault, "  - kind: modbus-tcp\n    port: 0\n");
+  yaml.replace(yaml.find("runner:"), 7,
+               "  - kind: can-udp\n    address: 127.0.0.1\n    port: " + std::to_string(can_port) +
+                   "\n    can: {node_id: 3, heartbeat_period_ms: 200}\n  - kind: mavlink-udp\n    address: 127.0.0.1\n"
+                   "    port: " + std::to_string(mav_port) + "\nrunner:");
+  write_bytes(dir + "/board.yaml", yaml);
+  CliResult can_out;
+  CliResult mav_out;
+  std::thread can_monitor([&] {
+    can_out = run_cli({"bus-monitor", "can", "--udp-port", std::to_string(can_port), "--node", "3", "--count", "12",
+                       "--timeout-ms", "20000", "--json"}, 40000);
+  });
+  std::thread mav_monitor([&] {
+    mav_out = run_cli({"bus-monitor", "mavlink", "--udp-port", std::to_string(mav_port), "--count", "12",
+                       "--timeout-ms", "20000", "--json"}, 40000);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // both monitors bound
+  {
+    RunningBoard cell(dir + "/board.yaml", dir);
+    can_monitor.join();
+    mav_monitor.join();
+  }
+  ASSERT_EQ(can_out.exit_code, 0) << can_out.err;
+  ASSERT_EQ(mav_out.exit_code, 0) << mav_out.err;
+  const std::vector<EstimatedPose> estimates = read_csv(dir + "/poses.csv");
+
+  const auto can_poses = json_items(can_out.out, "can_pose");
+  ASSERT_FALSE(can_poses.empty()) << can_out.out;
+  for (const nlohmann::json& p : can_poses) {
+    if (p["status"] != "ok" && p["status"] != "degenerate") continue;
+    const auto xyz = p["position_m"].get<std::vector<double>>();
+    EXPECT_TRUE(matches_an_estimate(estimates, {xyz[0], xyz[1], xyz[2]}, 0.6e-4)) << p.dump();
+    EXPECT_EQ(p["torn_sets"].get<int>(), 0);
+  }
+  EXPECT_FALSE(json_items(can_out.out, "can_heartbeat").empty()) << can_out.out;
+
+  std::size_t odometry = 0;
+  for (const nlohmann::json& m : json_items(mav_out.out, "odometry")) {
+    const auto xyz = m["position"].get<std::vector<double>>();
+    EXPECT_TRUE(matches_an_estimate(estimates, {xyz[0], -xyz[1], -xyz[2]}, 1e-4)) << "FRD back to FLU: " << m.dump();
+    ++odometry;
+  }
+  EXPECT_GT(odometry, 0u) << mav_out.out;
+  EXPECT_FALSE(json_items(mav_out.out, "heartbeat").empty()) << mav_out.out;
+}
+
 }  // namespace
 }  // namespace edgepose::test

@@ -130,8 +130,9 @@ PtyPair::~PtyPair() {
   std::filesystem::remove_all(dir_);
 }
 
-std::uint16_t free_tcp_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+namespace {
+std::uint16_t free_port(int type) {
+  const int fd = ::socket(AF_INET, type | SOCK_CLOEXEC, 0);
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
@@ -141,6 +142,10 @@ std::uint16_t free_tcp_port() {
   ::close(fd);
   return ntohs(a.sin_port);
 }
+}  // namespace
+
+std::uint16_t free_tcp_port() { return free_port(SOCK_STREAM); }
+std::uint16_t free_udp_port() { return free_port(SOCK_DGRAM); }
 
 bool wait_for_listener(std::uint16_t port, int timeout_ms) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);

@@ -96,6 +96,8 @@ class PtyPair {
 
 /// A TCP port on 127.0.0.1 that was free a moment ago.
 std::uint16_t free_tcp_port();
+/// A UDP port on 127.0.0.1 that was free a moment ago.
+std::uint16_t free_udp_port();
 /// True once something accepts connections on 127.0.0.1:port (polls up to timeout_ms).
 bool wait_for_listener(std::uint16_t port, int timeout_ms = 10000);
 
