@@ -85,21 +85,11 @@ void ModbusRtuServer::close_line() noexcept {
 }
 
 core::Status ModbusRtuServer::on_write(std::uint16_t address, std::span<const std::uint16_t> values) noexcept {
-  if (auto s = bank_.write(address, values, "modbus_rtu_server write"); !s) {
-    LinkCounters::bump(counters_.errors);
-    return s;
-  }
-  LinkCounters::bump(counters_.writes);
-  return {};
+  return counters_.count(bank_.write(address, values, "modbus_rtu_server write"), counters_.writes);
 }
 
 core::Status ModbusRtuServer::on_read(std::uint16_t address, std::span<std::uint16_t> out) noexcept {
-  if (auto s = bank_.read(address, out, "modbus_rtu_server read"); !s) {
-    LinkCounters::bump(counters_.errors);
-    return s;
-  }
-  LinkCounters::bump(counters_.reads);
-  return {};
+  return counters_.count(bank_.read(address, out, "modbus_rtu_server read"), counters_.reads);
 }
 
 core::Status ModbusRtuServer::on_poll(std::int64_t timeout_ns) noexcept {

@@ -101,21 +101,11 @@ void ModbusTcpServer::close_all() noexcept {
 }
 
 core::Status ModbusTcpServer::on_write(std::uint16_t address, std::span<const std::uint16_t> values) noexcept {
-  if (auto s = bank_.write(address, values, "modbus_tcp_server write"); !s) {
-    LinkCounters::bump(counters_.errors);
-    return s;
-  }
-  LinkCounters::bump(counters_.writes);
-  return {};
+  return counters_.count(bank_.write(address, values, "modbus_tcp_server write"), counters_.writes);
 }
 
 core::Status ModbusTcpServer::on_read(std::uint16_t address, std::span<std::uint16_t> out) noexcept {
-  if (auto s = bank_.read(address, out, "modbus_tcp_server read"); !s) {
-    LinkCounters::bump(counters_.errors);
-    return s;
-  }
-  LinkCounters::bump(counters_.reads);
-  return {};
+  return counters_.count(bank_.read(address, out, "modbus_tcp_server read"), counters_.reads);
 }
 
 core::Status ModbusTcpServer::on_poll(std::int64_t timeout_ns) noexcept {

@@ -4,6 +4,8 @@
 
 #include <atomic>
 
+#include "edgepose/core/result.hpp"
+
 #include "edgepose/hal/modbus_link.hpp"
 
 namespace edgepose::hal::modbus {
@@ -17,6 +19,11 @@ struct LinkCounters {
   std::atomic<std::uint64_t> reconnects{0};
 
   static void bump(std::atomic<std::uint64_t>& counter) noexcept { counter.fetch_add(1, std::memory_order_relaxed); }
+  /// Counts a call's outcome: `on_success` when it succeeded, `errors` when not; returns it.
+  core::Status count(core::Status status, std::atomic<std::uint64_t>& on_success) noexcept {
+    bump(status ? on_success : errors);
+    return status;
+  }
 
   ModbusStats snapshot() const noexcept {
     ModbusStats s;
