@@ -6,12 +6,20 @@
 # Writes OUT_DIR/candump.log; exits non-zero when any part failed.
 vcan_bin="$1"; contract_bin="$2"; out="$3"
 mkdir -p "$out"
-candump -L vcan0 > "$out/candump.log" &
+stdbuf -oL candump -L vcan0 > "$out/capture.log" &
 dump=$!
-sleep 1  # candump binds before the first frame
+# Under software emulation on a loaded host candump may take seconds to bind: send a marker
+# frame (id 7FF, unused by the sink) until the capture shows it, then publish.
+tries=0
+until grep -q " 7FF#" "$out/capture.log" 2>/dev/null || [ "$tries" -ge 150 ]; do
+  cansend vcan0 7FF#00
+  sleep 0.2
+  tries=$((tries + 1))
+done
 "$vcan_bin" --gtest_filter='CanPoseSinkOnVcan.*'; r1=$?
 sleep 1
 kill "$dump"
+grep -v " 7FF#" "$out/capture.log" > "$out/candump.log"
 # The remaining tests take vcan0 down (candump would exit), so they run after the capture.
 "$vcan_bin" --gtest_filter='-CanPoseSinkOnVcan.*'; r2=$?
 EDGEPOSE_REQUIRE_VCAN=1 "$contract_bin" --gtest_filter='*socketcan*'; r3=$?
