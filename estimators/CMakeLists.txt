@@ -17,3 +17,9 @@ edgepose_estimator(registration registration
   SOURCES se3.cpp voxel_hash_index.cpp voxel_grid.cpp voxel_map.cpp robust_kernel.cpp degeneracy.cpp icp.cpp)
 edgepose_estimator(lidar_odometry lidar_odometry
   SOURCES adaptive_threshold.cpp deskew.cpp lidar_odometry.cpp DEPS edgepose::est_registration)
+# Bin picking (issue 5): OLS with stepwise AIC selection and the on-board linear pose model.
+find_package(nlohmann_json 3 REQUIRED)  # the model file; Debian nlohmann-json3-dev
+edgepose_estimator(bin_picking bin_picking
+  SOURCES distributions.cpp ols.cpp stepwise_aic.cpp feature_table.cpp linear_pose_model.cpp
+  DEPS Eigen3::Eigen)
+target_link_libraries(edgepose_est_bin_picking PRIVATE nlohmann_json::nlohmann_json)
