@@ -45,6 +45,7 @@ include(codec_tests.cmake)
 foreach(area modbus can mavlink)
   include(${area}_tests.cmake OPTIONAL)
 endforeach()
+include(binpick_tests.cmake)
 
 # Peer benchmarks stay out of the default run (they need PCL, and speed is not a unit test).
 option(EDGEPOSE_BUILD_BENCHMARKS "Build the peer benchmarks (label bench; needs libpcl-dev)" OFF)

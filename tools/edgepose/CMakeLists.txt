@@ -30,6 +30,10 @@ add_executable(edgepose src/main.cpp src/commands.cpp src/cmd_run.cpp src/cmd_ve
                src/cmd_cloud_info.cpp src/cmd_odometry.cpp src/cmd_eval_traj.cpp
                src/cmd_tunnel_sim.cpp src/cmd_bus_monitor.cpp src/bus_monitor_print.cpp)
 target_link_libraries(edgepose PRIVATE edgepose::runtime edgepose::tunnel_sim)
+# edgepose binpick (issue 5): the regression fit and its model file.
+find_package(nlohmann_json 3 REQUIRED)  # --json lines at full precision
+target_sources(edgepose PRIVATE src/cmd_binpick.cpp)
+target_link_libraries(edgepose PRIVATE edgepose::est_bin_picking nlohmann_json::nlohmann_json)
 target_compile_definitions(edgepose PRIVATE
   EDGEPOSE_VERSION="${PROJECT_VERSION}" EDGEPOSE_ARCH="${CMAKE_SYSTEM_PROCESSOR}"
   EDGEPOSE_BACKENDS="${built_backends}")

@@ -1,0 +1,28 @@
+# SPDX-License-Identifier: Apache-2.0
+# Bin-picking regression tests (issue 5), included from tests/CMakeLists.txt: OLS, t/F tails,
+# stepwise AIC, model file and feature table (unit), the predictor's zero-allocation proof
+# (alloc), and the CLI end to end with statsmodels as the oracle (integration; needs
+# python3-statsmodels, and says SKIPPED loudly without it).
+edgepose_test(unit_binpick LABEL unit
+              SOURCES unit/binpick_ols_test.cpp unit/binpick_stepwise_test.cpp unit/binpick_model_test.cpp
+              DEPS edgepose::est_bin_picking)
+
+if(EDGEPOSE_BUILD_ALLOC_TESTS)
+  edgepose_test(alloc_binpick LABEL alloc SOURCES alloc/binpick_predict_alloc_test.cpp $<TARGET_OBJECTS:edgepose_alloc_counter>
+                DEPS edgepose::est_bin_picking Eigen3::Eigen)
+  target_compile_definitions(alloc_binpick PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  target_include_directories(alloc_binpick PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/alloc)
+  target_compile_options(alloc_binpick PRIVATE -UNDEBUG)
+endif()
+
+find_package(nlohmann_json 3 REQUIRED)
+set(binpick_cli_emulator "")
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  list(GET CMAKE_CROSSCOMPILING_EMULATOR 0 binpick_cli_emulator)
+endif()
+edgepose_test(integration_binpick_fit LABEL integration
+              SOURCES integration/binpick_fit_test.cpp integration/cli_process.cpp
+              DEPS edgepose::est_bin_picking edgepose_test_support nlohmann_json::nlohmann_json)
+target_compile_definitions(integration_binpick_fit PRIVATE EDGEPOSE_CLI_EMULATOR="${binpick_cli_emulator}")
+target_include_directories(integration_binpick_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+add_dependencies(integration_binpick_fit edgepose)
