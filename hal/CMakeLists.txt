@@ -11,6 +11,7 @@ edgepose_target_defaults(edgepose_hal)
 add_subdirectory(mock)
 add_subdirectory(replay)
 add_subdirectory(lidar)
+add_subdirectory(aravis)  # GigE Vision cameras; builds nothing without Aravis
 add_subdirectory(codec)
 # Bus transports, each in its own folder when present.
 foreach(transport modbus socketcan mavlink)
