@@ -42,7 +42,7 @@ include(tunnel_sim_tests.cmake)
 include(lidar_tests.cmake)
 include(codec_tests.cmake)
 # Robot-cell areas, each with its own list when present.
-foreach(area modbus can mavlink)
+foreach(area modbus can mavlink aravis)
   include(${area}_tests.cmake OPTIONAL)
 endforeach()
 

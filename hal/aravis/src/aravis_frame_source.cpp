@@ -27,6 +27,7 @@ namespace {
 
 constexpr std::size_t kMaxBuffers = core::BufferPool::kMaxBuffers;
 constexpr std::size_t kAlignment = 64;
+constexpr std::uint32_t kMinSocketBuffer = 1U << 20;
 
 ArvPixelFormat arv_format(core::PixelFormat f) noexcept {
   switch (f) {
@@ -90,6 +91,7 @@ struct AravisFrameSource::Impl {
   GvcpClient gvcp;
   std::string address;  // resolved camera address (config or discovery)
   std::thread reaper;   // releases a lost camera's Aravis objects without blocking acquire()
+  std::shared_ptr<std::atomic<bool>> reaper_done = std::make_shared<std::atomic<bool>>(true);  // shared: a detached reaper outlives us
 
   bool connected = false;
   bool running = false;
@@ -98,7 +100,8 @@ struct AravisFrameSource::Impl {
   std::uint64_t sequence = 0;
   std::uint64_t run_delivered = 0;
   BlockIdTracker block_ids;
-  std::uint64_t underruns_before = 0;  // underruns counted by streams already destroyed
+  std::uint64_t underruns_before = 0;  // counted by streams already destroyed
+  std::uint64_t stream_frames_before = 0;
   SourceStats stats;
   AravisStats astats;
   AravisSettings settings;
@@ -315,8 +318,18 @@ struct AravisFrameSource::Impl {
     stream = arv_camera_create_stream(camera, nullptr, nullptr, &error);
     if (stream == nullptr) return fail(take_error(error, "create stream"));
     // PLATFORM.md: with the packet socket off, a socket buffer sized to the payload (AUTO)
-    // is what lets whole frames through at rate.
-    if (ARV_IS_GV_STREAM(stream)) g_object_set(stream, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_AUTO, nullptr);
+    // lets whole frames through at rate; small payloads need a floor (Config doc).
+    if (ARV_IS_GV_STREAM(stream)) {
+      const std::uint32_t fixed = config.socket_buffer_bytes != 0 ? config.socket_buffer_bytes
+                                  : settings.payload_bytes < kMinSocketBuffer ? kMinSocketBuffer
+                                                                              : 0;
+      if (fixed == 0) {
+        g_object_set(stream, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_AUTO, nullptr);
+      } else {
+        g_object_set(stream, "socket-buffer", ARV_GV_STREAM_SOCKET_BUFFER_FIXED, "socket-buffer-size",
+                     static_cast<gint>(fixed), nullptr);
+      }
+    }
     for (std::size_t i = 0; i < slots; ++i) {
       if (!lent[i]) queue(i);
     }
@@ -331,6 +344,7 @@ struct AravisFrameSource::Impl {
     guint64 completed = 0, failures = 0, underruns = 0;
     arv_stream_get_statistics(stream, &completed, &failures, &underruns);
     underruns_before += underruns;
+    stream_frames_before += completed + failures;
     g_object_unref(stream);  // joins the receive thread; drops its references to our buffers
     stream = nullptr;
   }
@@ -361,28 +375,32 @@ struct AravisFrameSource::Impl {
       guint64 completed = 0, failures = 0, underruns = 0;
       arv_stream_get_statistics(stream, &completed, &failures, &underruns);
       underruns_before += underruns;
+      stream_frames_before += completed + failures;
     }
     if (control_lost_handler != 0) g_signal_handler_disconnect(device, control_lost_handler);
     control_lost_handler = 0;
     ArvStream* old_stream = stream;
     ArvCamera* old_camera = camera;
-    // Stop its receive thread now (no GVCP traffic): after this nothing writes into our
-    // buffers, so the next stream may take them while the old objects are released.
-    if (old_stream != nullptr) arv_stream_stop_thread(old_stream, FALSE);
     stream = nullptr;
     camera = nullptr;
     device = nullptr;
     gvcp.close();
     connected = false;
     join_reaper();
+    // The old stream's receive thread may still hold our buffers, and its finalizer writes
+    // "stop streaming" to the camera's address: reconnect() waits for reaper_done so neither
+    // can touch the new connection.
     try {
-      reaper = std::thread([old_stream, old_camera] {
+      reaper_done = std::make_shared<std::atomic<bool>>(false);
+      reaper = std::thread([old_stream, old_camera, done = reaper_done] {
         if (old_stream != nullptr) g_object_unref(old_stream);
         if (old_camera != nullptr) g_object_unref(old_camera);
+        *done = true;
       });
     } catch (...) {  // no thread: release here, slowly
       if (old_stream != nullptr) g_object_unref(old_stream);
       if (old_camera != nullptr) g_object_unref(old_camera);
+      *reaper_done = true;
     }
     backoff_ms = config.reconnect_backoff_min_ms;
     next_reconnect_ns = core::monotonic_now_ns() + std::int64_t{backoff_ms} * core::kNsPerMs;
@@ -390,6 +408,14 @@ struct AravisFrameSource::Impl {
 
   /// While disconnected: tries to reopen once the backoff has passed, within the deadline.
   core::Status reconnect(std::int64_t deadline_ns) noexcept {
+    while (!*reaper_done && core::monotonic_now_ns() < deadline_ns) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    if (!*reaper_done) {
+      return fail(make_error(Errc::disconnected, "aravis", "camera %s lost; still releasing the old connection",
+                             address.c_str()));
+    }
+    join_reaper();
     std::int64_t now = core::monotonic_now_ns();
     if (now < next_reconnect_ns) {
       if (next_reconnect_ns > deadline_ns) {
@@ -511,10 +537,12 @@ AravisStats AravisFrameSource::aravis_stats() const noexcept {
   AravisStats s = impl_->astats;
   s.block_id_resyncs = impl_->block_ids.resyncs();
   s.underruns = impl_->underruns_before;
+  s.stream_frames = impl_->stream_frames_before;
   if (impl_->stream != nullptr) {
     guint64 completed = 0, failures = 0, underruns = 0;
     arv_stream_get_statistics(impl_->stream, &completed, &failures, &underruns);
     s.underruns += underruns;
+    s.stream_frames += completed + failures;
   }
   return s;
 }

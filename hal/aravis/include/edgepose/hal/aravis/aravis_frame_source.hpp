@@ -22,6 +22,7 @@ struct AravisStats {
   std::uint64_t block_id_gaps = 0;       ///< frames never seen: skipped GVSP block ids (16-bit wrap)
   std::uint64_t block_id_resyncs = 0;    ///< ids that went backwards (camera restarted)
   std::uint64_t underruns = 0;           ///< Aravis: a frame arrived while no buffer was queued
+  std::uint64_t stream_frames = 0;       ///< Aravis: frames its receive thread finished, complete or not
   std::uint64_t triggers = 0;            ///< software triggers sent
   std::uint64_t liveness_probes = 0;     ///< GVCP reads made because acquire() saw no frame
 };
@@ -72,6 +73,11 @@ class AravisFrameSource final : public FrameSource {
     TriggerMode trigger = TriggerMode::free_run;
     std::string trigger_line = "Line1";  ///< TriggerSource for TriggerMode::hardware
     std::uint32_t packet_size_bytes = 0; ///< GVSP packet size; 0: keep the camera's
+    /// Receive socket buffer. 0: Aravis's AUTO (one payload, PLATFORM.md) for payloads of
+    /// 1 MiB and more, else a FIXED 1 MiB: AUTO's one-payload buffer loses packets of small
+    /// frames at high rates (measured: 64x48 at 500 fps). > 0: FIXED at that many bytes. The
+    /// kernel caps both at net.core.rmem_max.
+    std::uint32_t socket_buffer_bytes = 0;
     std::size_t buffers = 4;             ///< pool slots, 2 .. 64
     std::uint64_t frame_count = 0;       ///< 0: stream forever; N: end_of_stream after N frames per start()
     int control_timeout_ms = 200;        ///< GVCP liveness probe deadline
