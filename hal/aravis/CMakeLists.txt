@@ -10,5 +10,7 @@ if(EDGEPOSE_HAVE_ARAVIS)
     PRIVATE_DEPS edgepose_dep::aravis-0.8)
   find_package(Threads REQUIRED)
   target_link_libraries(edgepose_hal_aravis PRIVATE Threads::Threads)
+  # For users (the CLI's backend registry) that mark the backend built.
+  target_compile_definitions(edgepose_hal_aravis PUBLIC EDGEPOSE_HAVE_ARAVIS=1)
   edgepose_backend_note(ARAVIS "AravisFrameSource (hal_aravis)")
 endif()

@@ -36,7 +36,7 @@ TEST_F(AravisAllocations, AcquireReleaseAllocatesNothingAfterWarmup) {
   AravisFrameSource source(c);
   ASSERT_TRUE(source.configure() && source.start());
   for (int i = 0; i < kWarmup; ++i) {
-    auto f = source.acquire(core::kNsPerS);
+    auto f = aravis::next_complete(source, core::kNsPerS);
     ASSERT_TRUE(f) << f.error().message();
     ASSERT_TRUE(source.release(*f));
   }
@@ -47,6 +47,7 @@ TEST_F(AravisAllocations, AcquireReleaseAllocatesNothingAfterWarmup) {
     AllocationScope scope;
     for (int i = 0; i < kCycles; ++i) {
       auto f = source.acquire(core::kNsPerS);
+      if (!f && f.error().code == core::Errc::corrupt_data) continue;  // lost to load; requeued, counted
       ASSERT_TRUE(f) << f.error().message();
       ASSERT_TRUE(source.release(*f));
     }

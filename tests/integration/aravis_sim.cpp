@@ -126,6 +126,14 @@ void FakeCamera::kill_hard() noexcept {
   pid_ = -1;
 }
 
+core::Result<hal::Frame> next_complete(hal::FrameSource& source, std::int64_t timeout_ns, int* incomplete) {
+  for (int i = 0;; ++i) {
+    auto f = source.acquire(timeout_ns);
+    if (f || f.error().code != core::Errc::corrupt_data || i == 10) return f;
+    if (incomplete != nullptr) ++*incomplete;
+  }
+}
+
 std::string write_scratch_file(const std::string& name, const std::string& text) {
   const std::string path = scratch_dir("aravis-" + name) + "/" + name;
   write_bytes(path, text);

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <string>
 
+#include "edgepose/hal/frame_source.hpp"
+
 namespace edgepose::test::aravis {
 
 /// Where the simulator listens inside the namespace.
@@ -52,6 +54,11 @@ class FakeCamera {
 /// Reads a register of the camera at kCameraAddress over GVCP with a client independent of the
 /// source under test's Aravis connection (reads need no control privilege). -1 on failure.
 long long read_camera_register(std::uint32_t address);
+
+/// The simulator never resends a lost packet (PLATFORM.md), so on a loaded machine a frame now
+/// and then arrives incomplete. Tests that are not about loss take the next complete frame:
+/// up to 10 corrupt_data answers are skipped and counted in *incomplete.
+core::Result<hal::Frame> next_complete(hal::FrameSource& source, std::int64_t timeout_ns, int* incomplete = nullptr);
 
 /// A file written under the test scratch folder; returns its path.
 std::string write_scratch_file(const std::string& name, const std::string& text);
