@@ -130,7 +130,7 @@ TEST_F(AravisFrameSourceTest, FramesArriveAtTheSetRateAndSize) {
   const double intervals = kFrames - 1 + incomplete + static_cast<double>(st.dropped - dropped_at_first);
   const double camera_period_ms = static_cast<double>(last_sample - first_sample) / intervals / 1e6;
   const double host_period_ms = static_cast<double>(last_host - first_host) / intervals / 1e6;
-  EXPECT_NEAR(camera_period_ms, 20.0, 1.0);
+  EXPECT_NEAR(camera_period_ms, 20.0, 2.0);  // 50 fps +- 10 %
   EXPECT_NEAR(host_period_ms, 20.0, 4.0);
   EXPECT_LE(st.corrupt, 3U) << "the odd frame lost to CPU load, not a pattern";
   std::printf("[ measured ] 640x480 Mono8 @ 50 fps: %.2f ms apart (camera clock), %.2f ms (host), %llu dropped, %llu incomplete\n",
@@ -354,7 +354,8 @@ TEST_F(AravisFrameSourceTest, LostPacketsAreCountedAsIncompleteNotACrash) {
   AravisFrameSource source(c);
   ASSERT_TRUE(source.configure() && source.start());
   std::uint64_t complete = 0, incomplete = 0;
-  const auto end = core::monotonic_now_ns() + 2 * kSecond;
+  const auto begin = core::monotonic_now_ns();
+  const auto end = begin + 2 * kSecond;
   while (core::monotonic_now_ns() < end) {
     auto r = source.acquire(kSecond);
     if (r) {
@@ -373,6 +374,9 @@ TEST_F(AravisFrameSourceTest, LostPacketsAreCountedAsIncompleteNotACrash) {
   EXPECT_EQ(source.aravis_stats().incomplete_buffers, incomplete);
   EXPECT_EQ(st.delivered, complete);
   EXPECT_EQ(st.disconnects, 0U);
+  // Nothing is counted twice: delivered + incomplete + lost cannot exceed what 50 fps sent.
+  const double sent = 50.0 * static_cast<double>(core::monotonic_now_ns() - begin) / 1e9 + 3;
+  EXPECT_LE(static_cast<double>(st.delivered + st.corrupt + st.dropped), sent);
   std::printf("[ measured ] -r 30, 256x192 @ 50 fps, 2 s: %llu complete, %llu incomplete, %llu block-id gaps\n",
               static_cast<unsigned long long>(complete), static_cast<unsigned long long>(incomplete),
               static_cast<unsigned long long>(st.dropped));

@@ -99,7 +99,8 @@ struct AravisFrameSource::Impl {
   int backoff_ms = 0;
   std::uint64_t sequence = 0;
   std::uint64_t run_delivered = 0;
-  BlockIdTracker block_ids;
+  BlockIdTracker block_ids;  // fed with complete frames only
+  std::uint64_t incomplete_since_complete = 0;
   std::uint64_t underruns_before = 0;  // counted by streams already destroyed
   std::uint64_t stream_frames_before = 0;
   SourceStats stats;
@@ -334,6 +335,7 @@ struct AravisFrameSource::Impl {
       if (!lent[i]) queue(i);
     }
     block_ids.reset();
+    incomplete_since_complete = 0;
     arv_camera_start_acquisition(camera, &error);
     if (error != nullptr) return fail(take_error(error, "AcquisitionStart"));
     return {};
@@ -474,17 +476,23 @@ struct AravisFrameSource::Impl {
     }
     g_object_unref(buffer);  // the stream's reference came back with it; ours remains
     const auto index = static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(arv_buffer_get_user_data(buffer)));
-    const std::uint64_t gap = block_ids.observe(arv_buffer_get_frame_id(buffer));
-    astats.block_id_gaps += gap;
-    stats.dropped += gap;
     const ArvBufferStatus status = arv_buffer_get_status(buffer);
     if (status != ARV_BUFFER_STATUS_SUCCESS) {
+      // Its frame id is not trusted: when a frame's leader packet is lost Aravis leaves a
+      // reused buffer's old id in place (seen: 65427 between 65434 and 65436 with 8 buffers).
+      ++incomplete_since_complete;
       ++astats.incomplete_buffers;
       ++stats.corrupt;
       queue(index);
       return fail(make_error(Errc::corrupt_data, "aravis", "incomplete frame %llu: %s",
                              static_cast<unsigned long long>(arv_buffer_get_frame_id(buffer)), status_name(status)));
     }
+    // Ids skipped since the last complete frame, less the incomplete ones we did see: lost.
+    const std::uint64_t gap = block_ids.observe(arv_buffer_get_frame_id(buffer));
+    const std::uint64_t lost = gap > incomplete_since_complete ? gap - incomplete_since_complete : 0;
+    incomplete_since_complete = 0;
+    astats.block_id_gaps += lost;
+    stats.dropped += lost;
     const auto width = static_cast<std::uint32_t>(arv_buffer_get_image_width(buffer));
     const auto height = static_cast<std::uint32_t>(arv_buffer_get_image_height(buffer));
     gint x_padding = 0, y_padding = 0;
