@@ -141,6 +141,32 @@ TEST_F(AravisFrameSourceTest, FramesArriveAtTheSetRateAndSize) {
   EXPECT_TRUE(source.stop());
 }
 
+TEST_F(AravisFrameSourceTest, EveryPixelFormatTheSimulatorHasArrivesAsSet) {
+  start_camera();
+  struct Case {
+    core::PixelFormat format;
+    std::uint32_t bytes_per_pixel;
+  };
+  // GigE Vision pixel formats: Mono16 2 bytes, RGB8 3, Bayer 1 (PFNC bits-per-pixel field).
+  for (const Case& k : {Case{core::PixelFormat::mono16, 2}, Case{core::PixelFormat::rgb8, 3},
+                        Case{core::PixelFormat::bayer_rg8, 1}, Case{core::PixelFormat::bayer_gb8, 1}}) {
+    AravisFrameSource::Config c = small(100);
+    c.pixel_format = k.format;
+    AravisFrameSource source(c);
+    ASSERT_TRUE(source.configure() && source.start());
+    EXPECT_EQ(source.settings().payload_bytes, 64U * 48U * k.bytes_per_pixel);
+    auto f = next_complete(source, kSecond);
+    ASSERT_TRUE(f) << f.error().message();
+    EXPECT_EQ(f->image.format, k.format);
+    EXPECT_EQ(f->image.stride_bytes, 64U * k.bytes_per_pixel);
+  }
+  AravisFrameSource::Config c = small(0);
+  c.pixel_format = core::PixelFormat::bgr8;  // not in the simulator's PixelFormat list
+  auto r = AravisFrameSource(c).configure();
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, Errc::invalid_config) << r.error().message();
+}
+
 TEST_F(AravisFrameSourceTest, BaslerFeatureNamesAreUsedAndTakeEffect) {
   start_camera({basler_xml(), 0, ""});
   AravisFrameSource::Config c;
