@@ -3,13 +3,15 @@
 
 #include <arv.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <string>
 #include <thread>
-#include <vector>
 
 #include "aravis_error.hpp"
 #include "camera_features.hpp"
@@ -193,10 +195,10 @@ struct AravisFrameSource::Impl {
     GError* error = nullptr;
     AravisSettings& s = settings;
     s.address = address;
-    s.vendor = arv_camera_get_vendor_name(camera, nullptr) ? arv_camera_get_vendor_name(camera, nullptr) : "";
-    s.model = arv_camera_get_model_name(camera, nullptr) ? arv_camera_get_model_name(camera, nullptr) : "";
-    const char* serial = arv_camera_get_device_serial_number(camera, nullptr);
-    s.serial = serial ? serial : "";
+    auto text = [](const char* v) { return std::string(v != nullptr ? v : ""); };
+    s.vendor = text(arv_camera_get_vendor_name(camera, nullptr));
+    s.model = text(arv_camera_get_model_name(camera, nullptr));
+    s.serial = text(arv_camera_get_device_serial_number(camera, nullptr));
 
     arv_camera_set_pixel_format(camera, arv_format(config.pixel_format), &error);
     EDGEPOSE_TRY(check(error, "PixelFormat"));
