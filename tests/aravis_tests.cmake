@@ -3,15 +3,17 @@
 # (EDGEPOSE_WITH_ARAVIS resolved on). The simulator tests run arv-fake-gv-camera-0.8 (package
 # aravis-tools) on loopback inside a private network namespace that each binary enters in its
 # own main() (integration/aravis_netns_main.cpp); without CAP_SYS_ADMIN they skip, saying why.
-#   unit_aravis                 block-id gaps and the 16-bit wrap (no camera)
+#   unit_aravis                 block-id gaps and the 16-bit wrap; the GVCP reader against a UDP peer
 #   integration_aravis          rate/size, Basler and SFNC names, trigger, kill/restart, packet loss
 #   contract_aravis_frame_source  the typed FrameSource contract
 #   alloc_aravis                allocations per acquire/release after warm-up
 if(NOT EDGEPOSE_HAVE_ARAVIS)
   return()
 endif()
+find_package(Threads REQUIRED)
 
-edgepose_test(unit_aravis LABEL unit SOURCES unit/aravis_block_id_tracker_test.cpp DEPS edgepose::hal_aravis)
+edgepose_test(unit_aravis LABEL unit SOURCES unit/aravis_block_id_tracker_test.cpp unit/aravis_gvcp_client_test.cpp
+              DEPS edgepose::hal_aravis Threads::Threads)
 
 # The simulator harness, linked into each simulator binary with its own main().
 add_library(edgepose_aravis_sim STATIC ${CMAKE_CURRENT_SOURCE_DIR}/integration/aravis_sim.cpp)
