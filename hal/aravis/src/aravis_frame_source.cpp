@@ -115,6 +115,11 @@ struct AravisFrameSource::Impl {
       lose_camera();
       if (reaper.joinable()) reaper.detach();
     }
+    if (stream != nullptr && camera != nullptr) {  // destroyed while streaming: stop the camera too
+      GError* error = nullptr;
+      arv_camera_stop_acquisition(camera, &error);
+      if (error != nullptr) g_error_free(error);
+    }
     close_stream();
     close_camera();
     join_reaper();
