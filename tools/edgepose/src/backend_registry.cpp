@@ -50,7 +50,7 @@ constexpr std::array<BackendInfo, 19> kBackends = {{
     {"velodyne-udp", BackendRole::scan, true, false, ""},
     {"ouster-udp", BackendRole::scan, true, false, ""},
     {"replay-pcap", BackendRole::scan, true, true, ""},
-    {"aravis", BackendRole::frame, false, false, "the Aravis camera HAL (issue 5)"},
+    {"aravis", BackendRole::frame, false, false, "camera pipelines in the runner (issue 5; the Aravis HAL itself is hal/aravis)"},
     {"libcamera", BackendRole::frame, false, false, "the camera HAL (issue 5)"},
     {"openni2", BackendRole::rgbd, false, false, "an RGB-D HAL (not scheduled)"},
     {"pose-file", BackendRole::sink, true, true, ""},
