@@ -17,3 +17,4 @@ edgepose_estimator(registration registration
   SOURCES se3.cpp voxel_hash_index.cpp voxel_grid.cpp voxel_map.cpp robust_kernel.cpp degeneracy.cpp icp.cpp)
 edgepose_estimator(lidar_odometry lidar_odometry
   SOURCES adaptive_threshold.cpp deskew.cpp lidar_odometry.cpp DEPS edgepose::est_registration)
+add_subdirectory(grasp/planar_target)

@@ -1,0 +1,153 @@
+// SPDX-License-Identifier: Apache-2.0
+/// PlanarTargetLocator: finds a known textured flat target (a charging station's marker) in an
+/// image and returns its camera-from-target pose: keypoints -> rBRIEF -> Hamming matches ->
+/// USAC homography + guided refinement -> IPPE + LM, with tracking between frames.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <opencv2/features2d.hpp>
+
+#include "edgepose/core/pose.hpp"
+#include "edgepose/core/result.hpp"
+#include "edgepose/core/views.hpp"
+#include "edgepose/est/planar_target/binary_matcher.hpp"
+#include "edgepose/est/planar_target/camera_intrinsics.hpp"
+#include "edgepose/est/planar_target/fast_hessian.hpp"
+
+namespace edgepose::est::planar_target {
+
+enum class Detector : std::uint8_t {
+  fast_hessian,  ///< FastHessian keypoints (written here), intensity-centroid angle, rBRIEF
+  orb,           ///< OpenCV's ORB: FAST + Harris ranking on a pyramid, rBRIEF
+};
+
+/// Preprocessing stages run before detection, in this order. Only `off` / `grey` are built
+/// today; the others are the planned plug-in points (configure() answers `unsupported`).
+enum class Deblur : std::uint8_t { off, wiener, richardson_lucy };
+enum class ColourModel : std::uint8_t { grey, geusebroek_e };  ///< grey: BT.601 luma
+
+struct PreprocessConfig {
+  Deblur deblur = Deblur::off;
+  ColourModel colour = ColourModel::grey;
+};
+
+class PlanarTargetLocator {
+ public:
+  struct Config {
+    Detector detector = Detector::fast_hessian;
+    PreprocessConfig preprocess;
+    FastHessianConfig fast_hessian;        ///< image side; the template uses the same settings
+    int orb_features = 1000;               ///< Detector::orb: per image and per template
+    MatchConfig match;
+    double usac_threshold_px = 3.0;        ///< USAC_MAGSAC inlier threshold (its sigma bound)
+    int usac_max_iterations = 2000;
+    double usac_confidence = 0.999;
+    int refine_iterations = 3;             ///< guided re-match + least-squares refit passes
+    float refine_radius_px = 8.0f;         ///< first pass window; halves each pass, >= 3 px
+    double refine_inlier_px = 2.0;         ///< residual kept for the least-squares refit
+    int min_template_keypoints = 50;       ///< fewer: configure_template() fails
+    int min_inliers = 20;                  ///< fewer: no_target
+    double min_inlier_ratio = 0.2;         ///< inliers / initial matches below this: no_target
+    double max_reproj_px = 3.0;            ///< pose RMS reprojection above this: no_target
+    double min_area_px2 = 400.0;           ///< smaller projected quad: no_target
+    bool tracking = true;                  ///< reuse the last homography to predict and search
+    float track_margin_px = 40.0f;         ///< search window grows by this around the prediction
+    float track_radius_px = 20.0f;         ///< guided matching radius around predicted points
+  };
+  /// Fixed capacities; scratch is allocated for them at construction.
+  struct Capacity {
+    int max_width = 1920;
+    int max_height = 1080;
+    int max_keypoints = 2000;  ///< per image and per template
+  };
+  /// Template -> image homography and its evidence.
+  struct HomographyEstimate {
+    bool found = false;
+    bool tracked = false;            ///< came from the tracking window, not a full search
+    cv::Matx33d H_image_template = cv::Matx33d::eye();
+    std::array<cv::Point2f, 4> corners_px{};  ///< template corners (tl, tr, br, bl) in the image
+    int keypoints = 0;               ///< detected in the image (or window)
+    int matches = 0;                 ///< after the ratio and cross checks
+    int inliers = 0;                 ///< after guided refinement
+    double inlier_ratio = 0.0;
+    double homography_rms_px = 0.0;  ///< over the inliers
+  };
+  struct Result {
+    bool found = false;              ///< false: no pose (status no_target), fields below unset
+    core::PoseStatus status = core::PoseStatus::no_target;
+    HomographyEstimate homography;
+    /// Camera from target: origin at the template centre, x right, y down, z into the target (m).
+    Eigen::Matrix4d T_cam_target = Eigen::Matrix4d::Identity();
+    Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();  ///< rotvec rad, t m
+    double reproj_px = 0.0;          ///< RMS over the inliers after LM
+    double ambiguity_ratio = 0.0;    ///< other IPPE solution's error / chosen one's (>> 1: clear)
+  };
+
+  PlanarTargetLocator(const Config& config, const Capacity& capacity);
+
+  /// Learns the template (8-bit grey or BGR). Errors: invalid_argument (empty, larger than the
+  /// capacity, fewer than min_template_keypoints features), unsupported (preprocessing not built).
+  core::Status configure_template(const cv::Mat& template_image) noexcept;
+  /// The target's metric size (the template's full width and height) and the camera.
+  /// Errors: invalid_argument (non-positive size, camera without a valid size).
+  core::Status configure_target(double width_m, double height_m, const CameraIntrinsics& camera) noexcept;
+
+  /// Template -> image homography only (no camera needed). Image: 8-bit grey or BGR.
+  /// Errors: invalid_state (no template), invalid_argument (type, larger than the capacity).
+  core::Result<HomographyEstimate> locate_homography(const cv::Mat& image) noexcept;
+  /// Pose of the target. Errors: invalid_state (not configured), invalid_argument (image type,
+  /// or size other than the camera's). A missing target is found = false, not an error.
+  core::Result<Result> locate(const cv::Mat& image) noexcept;
+  /// Same, on a HAL frame (mono8, bgr8 or rgb8). Errors also: unsupported (other formats).
+  core::Result<Result> locate(const core::ImageView& image) noexcept;
+
+  /// Forget the last pose: the next frame is searched from scratch.
+  void reset_tracking() noexcept { have_track_ = false; }
+  const Config& config() const noexcept { return config_; }
+  int template_keypoints() const noexcept { return static_cast<int>(template_points_.size()); }
+
+ private:
+  core::Status to_grey(const cv::Mat& image, cv::Mat& grey, bool rgb = false) noexcept;
+  core::Status detect_describe(const cv::Mat& grey, std::vector<cv::KeyPoint>& points, cv::Mat& descriptors) noexcept;
+  bool fit_and_refine(HomographyEstimate& est) noexcept;
+  bool plausible(const HomographyEstimate& est) const noexcept;
+  void predict(const cv::Matx33d& H) noexcept;
+  void collect(const std::vector<Match>& matches) noexcept;
+
+  Config config_;
+  Capacity capacity_;
+  FastHessian fast_hessian_;
+  cv::Ptr<cv::ORB> orb_;
+  BinaryMatcher matcher_;
+  // Template
+  cv::Size template_size_;
+  std::vector<cv::KeyPoint> template_points_;
+  cv::Mat template_descriptors_;
+  float metres_per_px_x_ = 0.0f;  ///< template pixel -> target metres
+  float metres_per_px_y_ = 0.0f;
+  bool have_template_ = false;
+  bool have_target_ = false;
+  CameraIntrinsics camera_;
+  // Tracking
+  bool have_track_ = false;
+  cv::Matx33d last_H_ = cv::Matx33d::eye();
+  // Workspace: reserved at construction, cleared per frame.
+  cv::Mat grey_;
+  std::vector<cv::KeyPoint> image_points_;
+  cv::Mat image_descriptors_;
+  std::vector<Match> matches_;
+  std::vector<cv::Point2f> predicted_;
+  std::vector<cv::Point2f> src_;
+  std::vector<cv::Point2f> dst_;
+  std::vector<int> match_of_src_;
+  std::vector<unsigned char> mask_;
+  std::vector<cv::Point3f> object_m_;
+  std::vector<cv::Point2f> image_px_;
+};
+
+}  // namespace edgepose::est::planar_target

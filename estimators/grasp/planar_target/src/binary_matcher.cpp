@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: Apache-2.0
+// Hamming matching with ratio and cross checks (brute force and guided by a prediction).
+#include "edgepose/est/planar_target/binary_matcher.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+namespace edgepose::est::planar_target {
+
+BinaryMatcher::BinaryMatcher(std::size_t max_train) {
+  best_query_of_train_.resize(max_train);
+  best_distance_of_train_.resize(max_train);
+}
+
+int BinaryMatcher::hamming(const std::uint8_t* a, const std::uint8_t* b) noexcept {
+  int d = 0;
+  for (int w = 0; w < 4; ++w) {  // 256 bits = 4 x 64
+    std::uint64_t x = 0;
+    std::uint64_t y = 0;
+    std::memcpy(&x, a + 8 * w, 8);
+    std::memcpy(&y, b + 8 * w, 8);
+    d += __builtin_popcountll(x ^ y);
+  }
+  return d;
+}
+
+void BinaryMatcher::match(const cv::Mat& query, const cv::Mat& train, const MatchConfig& config,
+                          std::vector<Match>& out) noexcept {
+  out.clear();
+  const int nt = std::min(train.rows, static_cast<int>(best_query_of_train_.size()));
+  if (query.cols != 32 || train.cols != 32 || nt == 0) return;
+  constexpr int kNone = std::numeric_limits<int>::max();
+  std::fill(best_distance_of_train_.begin(), best_distance_of_train_.begin() + nt, kNone);
+  std::fill(best_query_of_train_.begin(), best_query_of_train_.begin() + nt, -1);
+  for (int q = 0; q < query.rows; ++q) {
+    const std::uint8_t* qd = query.ptr<std::uint8_t>(q);
+    int best = kNone;
+    int second = kNone;
+    int best_t = -1;
+    for (int t = 0; t < nt; ++t) {
+      const int d = hamming(qd, train.ptr<std::uint8_t>(t));
+      if (d < best) {
+        second = best;
+        best = d;
+        best_t = t;
+      } else if (d < second) {
+        second = d;
+      }
+      if (d < best_distance_of_train_[t]) {
+        best_distance_of_train_[t] = d;
+        best_query_of_train_[t] = q;
+      }
+    }
+    if (best_t < 0 || best > config.max_distance_bits) continue;
+    if (second != kNone && static_cast<float>(best) >= config.ratio * static_cast<float>(second)) continue;
+    if (out.size() < out.capacity()) out.push_back({q, best_t, best});
+  }
+  if (config.cross_check) {
+    std::erase_if(out, [&](const Match& m) { return best_query_of_train_[m.train] != m.query; });
+  }
+}
+
+void BinaryMatcher::match_guided(const cv::Mat& query, const std::vector<cv::Point2f>& predicted, const cv::Mat& train,
+                                 const std::vector<cv::KeyPoint>& train_points, float radius_px,
+                                 const MatchConfig& config, std::vector<Match>& out) noexcept {
+  out.clear();
+  const int nt = std::min(train.rows, static_cast<int>(train_points.size()));
+  if (query.cols != 32 || train.cols != 32 || nt == 0) return;
+  const float r2 = radius_px * radius_px;
+  constexpr int kNone = std::numeric_limits<int>::max();
+  const int nq = std::min(query.rows, static_cast<int>(predicted.size()));
+  for (int q = 0; q < nq; ++q) {
+    const cv::Point2f p = predicted[static_cast<std::size_t>(q)];
+    const std::uint8_t* qd = query.ptr<std::uint8_t>(q);
+    int best = kNone;
+    int second = kNone;
+    int best_t = -1;
+    for (int t = 0; t < nt; ++t) {
+      const cv::Point2f d = train_points[static_cast<std::size_t>(t)].pt - p;
+      if (d.x * d.x + d.y * d.y > r2) continue;
+      const int h = hamming(qd, train.ptr<std::uint8_t>(t));
+      if (h < best) {
+        second = best;
+        best = h;
+        best_t = t;
+      } else if (h < second) {
+        second = h;
+      }
+    }
+    if (best_t < 0 || best > config.max_distance_bits) continue;
+    if (second != kNone && static_cast<float>(best) >= config.ratio * static_cast<float>(second)) continue;
+    if (out.size() < out.capacity()) out.push_back({q, best_t, best});
+  }
+}
+
+}  // namespace edgepose::est::planar_target

@@ -1,0 +1,345 @@
+// SPDX-License-Identifier: Apache-2.0
+// The planar target pipeline: preprocess, detect, describe, match, homography, pose, tracking.
+#include "edgepose/est/planar_target/planar_target.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "edgepose/est/planar_target/planar_pose.hpp"
+
+namespace edgepose::est::planar_target {
+
+namespace {
+constexpr const char* kWhere = "planar_target";
+
+cv::Point2f apply(const cv::Matx33d& H, cv::Point2f p) {
+  const cv::Vec3d q = H * cv::Vec3d(p.x, p.y, 1.0);
+  return {static_cast<float>(q[0] / q[2]), static_cast<float>(q[1] / q[2])};
+}
+}  // namespace
+
+PlanarTargetLocator::PlanarTargetLocator(const Config& config, const Capacity& capacity)
+    : config_(config),
+      capacity_(capacity),
+      fast_hessian_([&] {
+        FastHessianConfig fh = config.fast_hessian;
+        fh.max_keypoints = std::min(fh.max_keypoints, capacity.max_keypoints);
+        return fh;
+      }(), capacity.max_width, capacity.max_height),
+      matcher_(static_cast<std::size_t>(capacity.max_keypoints)) {
+  // rBRIEF (Rublee et al. 2011): OpenCV's ORB describes our keypoints at their `octave` level
+  // with their `angle`; for Detector::orb it also detects.
+  const int features = config_.detector == Detector::orb ? std::min(config_.orb_features, capacity.max_keypoints)
+                                                           : capacity.max_keypoints;
+  orb_ = cv::ORB::create(features, config_.fast_hessian.orb_scale_factor, config_.fast_hessian.orb_levels);
+  const auto n = static_cast<std::size_t>(capacity.max_keypoints);
+  grey_.create(capacity.max_height, capacity.max_width, CV_8UC1);
+  image_points_.reserve(n);
+  image_descriptors_.create(static_cast<int>(n), 32, CV_8UC1);
+  matches_.reserve(n);
+  predicted_.reserve(n);
+  src_.reserve(n);
+  dst_.reserve(n);
+  match_of_src_.reserve(n);
+  mask_.reserve(n);
+  object_m_.reserve(n);
+  image_px_.reserve(n);
+  template_points_.reserve(n);
+}
+
+core::Status PlanarTargetLocator::to_grey(const cv::Mat& image, cv::Mat& grey, bool rgb) noexcept {
+  if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
+    return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "expected an 8-bit grey or BGR image"));
+  }
+  if (image.cols > capacity_.max_width || image.rows > capacity_.max_height) {
+    return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "image %dx%d exceeds capacity %dx%d",
+                                       image.cols, image.rows, capacity_.max_width, capacity_.max_height));
+  }
+  // Preprocessing plug-in point: deblurring and colour-invariant channels go here (configure
+  // rejects them until they are built), each writing the grey image the detector sees.
+  // A view into the preallocated buffer: same type, smaller size, so nothing is allocated.
+  grey = grey_(cv::Rect(0, 0, image.cols, image.rows));
+  try {
+    if (image.channels() == 3) {
+      cv::cvtColor(image, grey, rgb ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
+    } else if (image.data != grey.data) {
+      image.copyTo(grey);
+    }
+  } catch (const cv::Exception& e) {
+    return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "OpenCV: %s", e.msg.c_str()));
+  }
+  return {};
+}
+
+core::Status PlanarTargetLocator::detect_describe(const cv::Mat& grey, std::vector<cv::KeyPoint>& points,
+                                                  cv::Mat& descriptors) noexcept {
+  try {
+    // allocation boundary: ORB's pyramid, its keypoint filtering and the descriptor Mat.
+    if (config_.detector == Detector::fast_hessian) {
+      EDGEPOSE_TRY(fast_hessian_.detect(grey, points));
+      orb_->compute(grey, points, descriptors);
+    } else {
+      orb_->detectAndCompute(grey, cv::noArray(), points, descriptors);
+    }
+  } catch (const cv::Exception& e) {
+    return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "OpenCV: %s", e.msg.c_str()));
+  }
+  if (descriptors.rows != static_cast<int>(points.size())) points.clear();
+  return {};
+}
+
+core::Status PlanarTargetLocator::configure_template(const cv::Mat& template_image) noexcept {
+  have_template_ = false;
+  have_track_ = false;
+  if (config_.preprocess.deblur != Deblur::off || config_.preprocess.colour != ColourModel::grey) {
+    return core::fail(core::make_error(core::Errc::unsupported, kWhere, "deblurring / colour invariants are not built yet"));
+  }
+  cv::Mat grey;
+  EDGEPOSE_TRY(to_grey(template_image, grey));
+  EDGEPOSE_TRY(detect_describe(grey, template_points_, template_descriptors_));
+  if (static_cast<int>(template_points_.size()) < config_.min_template_keypoints) {
+    return core::fail(core::make_error(core::Errc::invalid_argument, kWhere,
+                                       "template has %zu usable features, need >= %d (use a more textured template)",
+                                       template_points_.size(), config_.min_template_keypoints));
+  }
+  template_descriptors_ = template_descriptors_.clone();  // own it (ORB may reuse its buffer)
+  template_size_ = grey.size();
+  have_template_ = true;
+  if (have_target_) {
+    have_target_ = false;  // object points depend on the template: the caller sets the target again
+  }
+  return {};
+}
+
+core::Status PlanarTargetLocator::configure_target(double width_m, double height_m,
+                                                   const CameraIntrinsics& camera) noexcept {
+  if (!have_template_) return core::fail(core::make_error(core::Errc::invalid_state, kWhere, "configure_template first"));
+  if (!(width_m > 0.0) || !(height_m > 0.0)) {
+    return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "target size must be > 0 m, got %g x %g",
+                                       width_m, height_m));
+  }
+  if (camera.width <= 0 || camera.height <= 0) {
+    return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "camera has no image size"));
+  }
+  camera_ = camera;
+  // Template pixel (u, v) -> target (x, y, 0): origin at the template centre, x right, y down.
+  metres_per_px_x_ = static_cast<float>(width_m / template_size_.width);
+  metres_per_px_y_ = static_cast<float>(height_m / template_size_.height);
+  have_target_ = true;
+  return {};
+}
+
+void PlanarTargetLocator::predict(const cv::Matx33d& H) noexcept {
+  predicted_.clear();
+  for (const cv::KeyPoint& kp : template_points_) predicted_.push_back(apply(H, kp.pt));
+}
+
+void PlanarTargetLocator::collect(const std::vector<Match>& matches) noexcept {
+  src_.clear();
+  dst_.clear();
+  match_of_src_.clear();
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    src_.push_back(template_points_[static_cast<std::size_t>(matches[i].query)].pt);
+    dst_.push_back(image_points_[static_cast<std::size_t>(matches[i].train)].pt);
+    match_of_src_.push_back(static_cast<int>(i));
+  }
+}
+
+// USAC_MAGSAC on the putative matches (Barath et al., MAGSAC++, CVPR 2020, as OpenCV's USAC
+// framework implements it), then guided refinement: re-match every template keypoint within a
+// shrinking window around its predicted position and refit by least squares on the inliers.
+bool PlanarTargetLocator::fit_and_refine(HomographyEstimate& est) noexcept {
+  try {
+    collect(matches_);
+    if (src_.size() < 4) return false;
+    // allocation boundary: findHomography's USAC solver and its output Mat.
+    mask_.assign(src_.size(), 0);
+    cv::Mat H = cv::findHomography(src_, dst_, cv::USAC_MAGSAC, config_.usac_threshold_px, mask_,
+                                   config_.usac_max_iterations, config_.usac_confidence);
+    if (H.empty()) return false;
+    cv::Matx33d Hx(H);
+    float radius = config_.refine_radius_px;
+    for (int pass = 0; pass < config_.refine_iterations; ++pass) {
+      predict(Hx);
+      matcher_.match_guided(template_descriptors_, predicted_, image_descriptors_, image_points_, radius,
+                            config_.match, matches_);
+      collect(matches_);
+      // Keep those that the current H already explains to within the window, then refit.
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < src_.size(); ++i) {
+        const cv::Point2f d = apply(Hx, src_[i]) - dst_[i];
+        if (std::sqrt(d.x * d.x + d.y * d.y) <= std::max(static_cast<double>(radius) * 0.5, config_.refine_inlier_px)) {
+          src_[kept] = src_[i];
+          dst_[kept] = dst_[i];
+          ++kept;
+        }
+      }
+      src_.resize(kept);
+      dst_.resize(kept);
+      if (kept < 8) return false;
+      // Least squares + LM over the inliers (method 0).
+      cv::Mat Hr = cv::findHomography(src_, dst_, 0);
+      if (Hr.empty()) return false;
+      Hx = cv::Matx33d(Hr);
+      radius = std::max(3.0f, radius * 0.5f);
+    }
+    double sse = 0.0;
+    int inliers = 0;
+    for (std::size_t i = 0; i < src_.size(); ++i) {
+      const cv::Point2f d = apply(Hx, src_[i]) - dst_[i];
+      const double e2 = static_cast<double>(d.x) * d.x + static_cast<double>(d.y) * d.y;
+      if (e2 <= config_.refine_inlier_px * config_.refine_inlier_px) {
+        sse += e2;
+        src_[static_cast<std::size_t>(inliers)] = src_[i];
+        dst_[static_cast<std::size_t>(inliers)] = dst_[i];
+        ++inliers;
+      }
+    }
+    src_.resize(static_cast<std::size_t>(inliers));
+    dst_.resize(static_cast<std::size_t>(inliers));
+    est.H_image_template = Hx;
+    est.inliers = inliers;
+    est.homography_rms_px = inliers > 0 ? std::sqrt(sse / inliers) : 0.0;
+    est.inlier_ratio = est.matches > 0 ? static_cast<double>(inliers) / est.matches : 0.0;
+    const float w = static_cast<float>(template_size_.width);
+    const float h = static_cast<float>(template_size_.height);
+    est.corners_px = {apply(Hx, {0, 0}), apply(Hx, {w, 0}), apply(Hx, {w, h}), apply(Hx, {0, h})};
+  } catch (const cv::Exception&) {
+    return false;  // a degenerate configuration: no target
+  }
+  return true;
+}
+
+// Evidence checks: enough inliers, a large enough share of the matches, and a projected
+// quadrilateral that is convex, non-mirrored and big enough to be the target.
+bool PlanarTargetLocator::plausible(const HomographyEstimate& est) const noexcept {
+  if (est.inliers < config_.min_inliers) return false;
+  if (!est.tracked && est.inlier_ratio < config_.min_inlier_ratio) return false;
+  double area2 = 0.0;
+  int sign = 0;
+  for (int i = 0; i < 4; ++i) {
+    const cv::Point2f a = est.corners_px[static_cast<std::size_t>(i)];
+    const cv::Point2f b = est.corners_px[static_cast<std::size_t>((i + 1) % 4)];
+    const cv::Point2f c = est.corners_px[static_cast<std::size_t>((i + 2) % 4)];
+    const double cross = static_cast<double>(b.x - a.x) * (c.y - b.y) - static_cast<double>(b.y - a.y) * (c.x - b.x);
+    const int s = cross > 0 ? 1 : -1;
+    if (cross > 0 && sign < 0) return false;
+    if (cross < 0 && sign > 0) return false;
+    sign = s;
+    area2 += static_cast<double>(a.x) * b.y - static_cast<double>(b.x) * a.y;
+  }
+  // Template corners tl, tr, br, bl are clockwise in image coordinates (y down): positive area.
+  return sign > 0 && 0.5 * area2 >= config_.min_area_px2;
+}
+
+core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::locate_homography(
+    const cv::Mat& image) noexcept {
+  if (!have_template_) return core::fail(core::make_error(core::Errc::invalid_state, kWhere, "no template configured"));
+  cv::Mat grey;
+  EDGEPOSE_TRY(to_grey(image, grey));
+  HomographyEstimate est;
+  // Tracking: detect only in a window around the predicted target, match near the prediction.
+  if (config_.tracking && have_track_) {
+    float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
+    const float w = static_cast<float>(template_size_.width);
+    const float h = static_cast<float>(template_size_.height);
+    for (cv::Point2f c : {cv::Point2f(0, 0), cv::Point2f(w, 0), cv::Point2f(w, h), cv::Point2f(0, h)}) {
+      const cv::Point2f p = apply(last_H_, c);
+      x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y);
+    }
+    const float m = config_.track_margin_px;
+    const cv::Rect window = cv::Rect(cv::Point(static_cast<int>(x0 - m), static_cast<int>(y0 - m)),
+                                     cv::Point(static_cast<int>(x1 + m), static_cast<int>(y1 + m))) &
+                            cv::Rect(0, 0, grey.cols, grey.rows);
+    if (window.width >= 64 && window.height >= 64) {
+      EDGEPOSE_TRY(detect_describe(grey(window), image_points_, image_descriptors_));
+      for (cv::KeyPoint& kp : image_points_) kp.pt += cv::Point2f(static_cast<float>(window.x), static_cast<float>(window.y));
+      predict(last_H_);
+      matcher_.match_guided(template_descriptors_, predicted_, image_descriptors_, image_points_,
+                            config_.track_radius_px, config_.match, matches_);
+      est.keypoints = static_cast<int>(image_points_.size());
+      est.matches = static_cast<int>(matches_.size());
+      est.tracked = true;
+      if (fit_and_refine(est) && plausible(est)) {
+        est.found = true;
+        last_H_ = est.H_image_template;
+        return est;
+      }
+      est = HomographyEstimate{};  // lost: fall back to a full search
+    }
+  }
+  have_track_ = false;
+  EDGEPOSE_TRY(detect_describe(grey, image_points_, image_descriptors_));
+  matcher_.match(template_descriptors_, image_descriptors_, config_.match, matches_);
+  est.keypoints = static_cast<int>(image_points_.size());
+  est.matches = static_cast<int>(matches_.size());
+  if (fit_and_refine(est) && plausible(est)) {
+    est.found = true;
+    last_H_ = est.H_image_template;
+    have_track_ = true;
+  } else {
+    est.found = false;
+  }
+  return est;
+}
+
+core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate(const cv::Mat& image) noexcept {
+  if (!have_target_) return core::fail(core::make_error(core::Errc::invalid_state, kWhere, "no target configured"));
+  if (image.cols != camera_.width || image.rows != camera_.height) {
+    return core::fail(core::make_error(core::Errc::invalid_argument, kWhere,
+                                       "image is %dx%d, the camera's intrinsics are for %dx%d", image.cols, image.rows,
+                                       camera_.width, camera_.height));
+  }
+  Result out;
+  auto est = locate_homography(image);
+  if (!est) return core::fail(est.error());
+  out.homography = *est;
+  if (!est->found) return out;
+  // The inliers left in src_/dst_ by fit_and_refine: template pixels -> target metres.
+  object_m_.clear();
+  image_px_.clear();
+  const cv::Point2f centre(0.5f * static_cast<float>(template_size_.width), 0.5f * static_cast<float>(template_size_.height));
+  for (std::size_t i = 0; i < src_.size(); ++i) {
+    object_m_.emplace_back((src_[i].x - centre.x) * metres_per_px_x_, (src_[i].y - centre.y) * metres_per_px_y_, 0.0f);
+    image_px_.push_back(dst_[i]);
+  }
+  auto pose = solve_planar_pose(object_m_, image_px_, camera_);
+  if (!pose || pose->reproj_px > config_.max_reproj_px) {
+    have_track_ = false;
+    out.homography.found = false;
+    return out;
+  }
+  out.found = true;
+  out.status = core::PoseStatus::ok;
+  out.T_cam_target = pose->T_cam_target;
+  out.covariance = pose->covariance;
+  out.reproj_px = pose->reproj_px;
+  out.ambiguity_ratio = pose->reproj_px > 0.0 ? pose->other_reproj_px / pose->reproj_px : INFINITY;
+  return out;
+}
+
+core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate(const core::ImageView& image) noexcept {
+  if (image.empty()) return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "empty image"));
+  int type = CV_8UC1;
+  switch (image.format) {
+    case core::PixelFormat::mono8: type = CV_8UC1; break;
+    case core::PixelFormat::bgr8: type = CV_8UC3; break;
+    case core::PixelFormat::rgb8: type = CV_8UC3; break;
+    default:
+      return core::fail(core::make_error(core::Errc::unsupported, kWhere, "pixel format not supported (mono8, bgr8, rgb8)"));
+  }
+  // A header over the caller's buffer: no copy, no allocation.
+  const cv::Mat view(static_cast<int>(image.height), static_cast<int>(image.width), type,
+                     const_cast<std::byte*>(image.data), image.stride_bytes);
+  if (image.format == core::PixelFormat::rgb8) {
+    cv::Mat grey;
+    EDGEPOSE_TRY(to_grey(view, grey, true));
+    return locate(grey);  // grey already lies in the workspace: to_grey does not copy it again
+  }
+  return locate(view);
+}
+
+}  // namespace edgepose::est::planar_target
