@@ -51,3 +51,4 @@ option(EDGEPOSE_BUILD_BENCHMARKS "Build the peer benchmarks (label bench; needs 
 if(EDGEPOSE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+include(planar_target_tests.cmake)
