@@ -8,7 +8,7 @@
 
 namespace edgepose::test {
 
-/// The folder holding graf1.png, graf3.png and H1to3p.xml, fetched by
+/// The folder holding graf1.png, graf3.png, H1to3p.xml, baboon.jpg, box.png, box_in_scene.png, fetched by
 /// tests/data/fetch_opencv_samples.sh on first use; empty when that failed (tests then skip loudly).
 inline std::string opencv_samples_dir() {
   static const std::string dir = [] {
