@@ -9,3 +9,17 @@ edgepose_test(unit_planar_target LABEL unit
               SOURCES unit/planar_target_graf_test.cpp unit/planar_target_pose_test.cpp
               DEPS edgepose::est_planar_target edgepose_dep::opencv)
 target_compile_definitions(unit_planar_target PRIVATE EDGEPOSE_OPENCV_SAMPLES_DIR="${planar_samples_dir}")
+
+# The CLI end to end (started through the cross emulator when there is one, as integration/ does).
+find_package(nlohmann_json 3 REQUIRED)
+set(planar_cli_emulator "")
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  list(GET CMAKE_CROSSCOMPILING_EMULATOR 0 planar_cli_emulator)
+endif()
+edgepose_test(integration_planar_target_cli LABEL integration
+              SOURCES integration/planar_target_cli_test.cpp integration/cli_process.cpp
+              DEPS edgepose_test_support edgepose_dep::opencv nlohmann_json::nlohmann_json)
+target_include_directories(integration_planar_target_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+target_compile_definitions(integration_planar_target_cli PRIVATE EDGEPOSE_CLI_EMULATOR="${planar_cli_emulator}"
+                           EDGEPOSE_OPENCV_SAMPLES_DIR="${planar_samples_dir}")
+add_dependencies(integration_planar_target_cli edgepose)

@@ -28,9 +28,13 @@ endforeach()
 
 add_executable(edgepose src/main.cpp src/commands.cpp src/cmd_run.cpp src/cmd_version.cpp src/cmd_board.cpp
                src/cmd_cloud_info.cpp src/cmd_odometry.cpp src/cmd_eval_traj.cpp
-               src/cmd_tunnel_sim.cpp src/cmd_bus_monitor.cpp src/bus_monitor_print.cpp)
+               src/cmd_tunnel_sim.cpp src/cmd_bus_monitor.cpp src/bus_monitor_print.cpp src/cmd_target.cpp)
 target_link_libraries(edgepose PRIVATE edgepose::runtime edgepose::tunnel_sim)
 target_compile_definitions(edgepose PRIVATE
   EDGEPOSE_VERSION="${PROJECT_VERSION}" EDGEPOSE_ARCH="${CMAKE_SYSTEM_PROCESSOR}"
   EDGEPOSE_BACKENDS="${built_backends}")
 edgepose_target_defaults(edgepose)
+if(TARGET edgepose_est_planar_target AND EDGEPOSE_HAVE_OPENCV_IMGCODECS)
+  target_link_libraries(edgepose PRIVATE edgepose::est_planar_target edgepose_dep::opencv)
+  target_compile_definitions(edgepose PRIVATE EDGEPOSE_HAVE_PLANAR_TARGET=1)
+endif()
