@@ -11,7 +11,23 @@ namespace edgepose::est::planar_target {
 BinaryMatcher::BinaryMatcher(std::size_t max_train) {
   best_query_of_train_.resize(max_train);
   best_distance_of_train_.resize(max_train);
+  by_y_.reserve(max_train);
 }
+
+namespace {
+// Without a popcount instruction in the baseline ISA (plain x86-64), GCC's builtin is a library
+// call; the SWAR count (Hacker's Delight, sec. 5-1) is several times faster there.
+inline int popcount64(std::uint64_t x) noexcept {
+#if defined(__POPCNT__) || defined(__aarch64__)
+  return __builtin_popcountll(x);
+#else
+  x = x - ((x >> 1) & 0x5555555555555555ULL);
+  x = (x & 0x3333333333333333ULL) + ((x >> 2) & 0x3333333333333333ULL);
+  x = (x + (x >> 4)) & 0x0F0F0F0F0F0F0F0FULL;
+  return static_cast<int>((x * 0x0101010101010101ULL) >> 56);
+#endif
+}
+}  // namespace
 
 int BinaryMatcher::hamming(const std::uint8_t* a, const std::uint8_t* b) noexcept {
   int d = 0;
@@ -20,7 +36,7 @@ int BinaryMatcher::hamming(const std::uint8_t* a, const std::uint8_t* b) noexcep
     std::uint64_t y = 0;
     std::memcpy(&x, a + 8 * w, 8);
     std::memcpy(&y, b + 8 * w, 8);
-    d += __builtin_popcountll(x ^ y);
+    d += popcount64(x ^ y);
   }
   return d;
 }
@@ -69,6 +85,12 @@ void BinaryMatcher::match_guided(const cv::Mat& query, const std::vector<cv::Poi
   if (query.cols != 32 || train.cols != 32 || nt == 0) return;
   const float r2 = radius_px * radius_px;
   constexpr int kNone = std::numeric_limits<int>::max();
+  // Train points sorted by row: each query scans only the band |y - y_pred| <= radius.
+  by_y_.clear();
+  for (int t = 0; t < nt && by_y_.size() < by_y_.capacity(); ++t) {
+    by_y_.push_back({train_points[static_cast<std::size_t>(t)].pt.y, t});
+  }
+  std::sort(by_y_.begin(), by_y_.end(), [](const YIndex& a, const YIndex& b) { return a.y < b.y; });
   const int nq = std::min(query.rows, static_cast<int>(predicted.size()));
   for (int q = 0; q < nq; ++q) {
     const cv::Point2f p = predicted[static_cast<std::size_t>(q)];
@@ -76,7 +98,10 @@ void BinaryMatcher::match_guided(const cv::Mat& query, const std::vector<cv::Poi
     int best = kNone;
     int second = kNone;
     int best_t = -1;
-    for (int t = 0; t < nt; ++t) {
+    auto it = std::lower_bound(by_y_.begin(), by_y_.end(), p.y - radius_px,
+                               [](const YIndex& a, float y) { return a.y < y; });
+    for (; it != by_y_.end() && it->y <= p.y + radius_px; ++it) {
+      const int t = it->index;
       const cv::Point2f d = train_points[static_cast<std::size_t>(t)].pt - p;
       if (d.x * d.x + d.y * d.y > r2) continue;
       const int h = hamming(qd, train.ptr<std::uint8_t>(t));

@@ -3,6 +3,7 @@
 #include "edgepose/est/planar_target/fast_hessian.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace edgepose::est::planar_target {
@@ -49,12 +50,6 @@ void FastHessian::build_integral(const cv::Mat& gray) noexcept {
   }
 }
 
-int FastHessian::box(int x0, int y0, int x1, int y1) const noexcept {
-  const std::size_t w1 = static_cast<std::size_t>(width_ + 1);
-  const std::int32_t* I = integral_.data();
-  return I[(y1 + 1) * w1 + (x1 + 1)] - I[y0 * w1 + (x1 + 1)] - I[(y1 + 1) * w1 + x0] + I[y0 * w1 + x0];
-}
-
 // Sec. 3.2, Fig. 1: Dyy is three stacked lobes (l tall, 2l-1 wide) weighted +1 -2 +1, Dxx its
 // transpose, Dxy four l x l squares around the centre with a one-pixel gap, weighted + - - +.
 // Responses are normalised by the filter area (3l)^2; det = Dxx Dyy - (0.9 Dxy)^2, Eq. (4).
@@ -64,24 +59,50 @@ void FastHessian::fill_layer(Layer& layer) noexcept {
   const int step = layer.step;
   layer.cols = width_ / step + 1;
   layer.rows = height_ / step + 1;
-  std::fill(layer.response.begin(), layer.response.begin() + static_cast<std::ptrdiff_t>(layer.cols) * layer.rows, 0.0f);
+  // Each box sum is four integral-image taps at fixed offsets from the centre: precompute them.
+  const std::ptrdiff_t w1 = width_ + 1;
+  struct Tap {
+    std::ptrdiff_t offset;
+    int weight;
+  };
+  std::array<Tap, 32> yy{}, xx{}, xy{};
+  int nyy = 0, nxx = 0, nxy = 0;
+  auto add_box = [&](std::array<Tap, 32>& taps, int& n, int x0, int y0, int x1, int y1, int w) {
+    taps[static_cast<std::size_t>(n++)] = {(y1 + 1) * w1 + (x1 + 1), w};
+    taps[static_cast<std::size_t>(n++)] = {y0 * w1 + (x1 + 1), -w};
+    taps[static_cast<std::size_t>(n++)] = {(y1 + 1) * w1 + x0, -w};
+    taps[static_cast<std::size_t>(n++)] = {y0 * w1 + x0, w};
+  };
+  add_box(yy, nyy, -(l - 1), -half, l - 1, half, 1);                  // whole Dyy window ...
+  add_box(yy, nyy, -(l - 1), -half + l, l - 1, -half + 2 * l - 1, -3);  // ... minus 3x the middle lobe
+  add_box(xx, nxx, -half, -(l - 1), half, l - 1, 1);
+  add_box(xx, nxx, -half + l, -(l - 1), -half + 2 * l - 1, l - 1, -3);
+  add_box(xy, nxy, -l, -l, -1, -1, 1);
+  add_box(xy, nxy, 1, -l, l, -1, -1);
+  add_box(xy, nxy, -l, 1, -1, l, -1);
+  add_box(xy, nxy, 1, 1, l, l, 1);
   const float inv_area = 1.0f / static_cast<float>(9 * l * l);
+  const int gx0 = (half + step - 1) / step;
+  const int gx1 = (width_ - 1 - half) / step;  // inclusive
   for (int gy = 0; gy < layer.rows; ++gy) {
     const int cy = gy * step;
-    if (cy - half < 0 || cy + half >= height_) continue;
     float* out = layer.response.data() + static_cast<std::size_t>(gy) * layer.cols;
-    for (int gx = 0; gx < layer.cols; ++gx) {
-      const int cx = gx * step;
-      if (cx - half < 0 || cx + half >= width_) continue;
-      const int yy = box(cx - (l - 1), cy - half, cx + (l - 1), cy + half) -
-                     3 * box(cx - (l - 1), cy - half + l, cx + (l - 1), cy - half + 2 * l - 1);
-      const int xx = box(cx - half, cy - (l - 1), cx + half, cy + (l - 1)) -
-                     3 * box(cx - half + l, cy - (l - 1), cx - half + 2 * l - 1, cy + (l - 1));
-      const int xy = box(cx - l, cy - l, cx - 1, cy - 1) - box(cx + 1, cy - l, cx + l, cy - 1) -
-                     box(cx - l, cy + 1, cx - 1, cy + l) + box(cx + 1, cy + 1, cx + l, cy + l);
-      const float dxx = static_cast<float>(xx) * inv_area;
-      const float dyy = static_cast<float>(yy) * inv_area;
-      const float dxy = static_cast<float>(xy) * inv_area;
+    if (cy - half < 0 || cy + half >= height_) {
+      std::fill(out, out + layer.cols, 0.0f);  // too close to the border for this filter
+      continue;
+    }
+    std::fill(out, out + std::min(gx0, layer.cols), 0.0f);
+    if (gx1 + 1 < layer.cols) std::fill(out + std::max(0, gx1 + 1), out + layer.cols, 0.0f);
+    const std::int32_t* row = integral_.data() + static_cast<std::ptrdiff_t>(cy) * w1;
+    for (int gx = gx0; gx <= gx1; ++gx) {
+      const std::int32_t* c = row + gx * step;
+      int syy = 0, sxx = 0, sxy = 0;
+      for (int k = 0; k < 8; ++k) syy += yy[static_cast<std::size_t>(k)].weight * c[yy[static_cast<std::size_t>(k)].offset];
+      for (int k = 0; k < 8; ++k) sxx += xx[static_cast<std::size_t>(k)].weight * c[xx[static_cast<std::size_t>(k)].offset];
+      for (int k = 0; k < 16; ++k) sxy += xy[static_cast<std::size_t>(k)].weight * c[xy[static_cast<std::size_t>(k)].offset];
+      const float dxx = static_cast<float>(sxx) * inv_area;
+      const float dyy = static_cast<float>(syy) * inv_area;
+      const float dxy = static_cast<float>(sxy) * inv_area;
       out[gx] = dxx * dyy - 0.81f * dxy * dxy;
     }
   }
@@ -186,7 +207,6 @@ core::Status FastHessian::detect(const cv::Mat& gray, std::vector<cv::KeyPoint>&
     const float level_f = std::log(kp.size / 31.0f) / std::log(config_.orb_scale_factor);
     kp.octave = std::clamp(static_cast<int>(std::lround(level_f)), 0, config_.orb_levels - 1);
     const float patch_px = 31.0f * std::pow(config_.orb_scale_factor, static_cast<float>(kp.octave));
-    kp.size = patch_px;
     kp.angle = orientation_deg(gray, kp.pt.x, kp.pt.y, 0.5f * patch_px);
     out.push_back(kp);
   }

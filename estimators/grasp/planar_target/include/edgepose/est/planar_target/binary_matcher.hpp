@@ -43,6 +43,11 @@ class BinaryMatcher {
  private:
   std::vector<int> best_query_of_train_;
   std::vector<int> best_distance_of_train_;
+  struct YIndex {
+    float y;
+    int index;
+  };
+  std::vector<YIndex> by_y_;  ///< guided matching: train points by row
 };
 
 }  // namespace edgepose::est::planar_target

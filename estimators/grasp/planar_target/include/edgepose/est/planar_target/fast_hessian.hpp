@@ -32,7 +32,7 @@ class FastHessian {
 
   /// Detects keypoints in an 8-bit single-channel image (at most the construction size).
   /// Each keypoint has pt (px, sub-pixel: a 3D quadratic fit in x, y, scale, Brown & Lowe 2002, as Bay et al. sec. 3.3 do), size
-  /// (2 x 1.2 x filter/9 x 10, the SURF descriptor window), response, angle (intensity
+  /// (20 sigma, the SURF descriptor window, sigma = 1.2 filter / 9), response, angle (intensity
   /// centroid, Rublee et al. ICCV 2011 sec. 3.2, degrees) and octave (the rBRIEF pyramid level
   /// whose 31 px patch best matches the scale). `out` is cleared; it keeps its capacity.
   /// Errors: invalid_argument (wrong type, larger than the construction size).
@@ -51,7 +51,6 @@ class FastHessian {
   void build_integral(const cv::Mat& gray) noexcept;
   void fill_layer(Layer& layer) noexcept;
   float orientation_deg(const cv::Mat& gray, float x, float y, float radius) const noexcept;
-  int box(int x0, int y0, int x1, int y1) const noexcept;  ///< inclusive pixel box sum
 
   FastHessianConfig config_;
   int max_width_;
