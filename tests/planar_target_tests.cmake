@@ -23,3 +23,12 @@ target_include_directories(integration_planar_target_cli PRIVATE ${CMAKE_CURRENT
 target_compile_definitions(integration_planar_target_cli PRIVATE EDGEPOSE_CLI_EMULATOR="${planar_cli_emulator}"
                            EDGEPOSE_OPENCV_SAMPLES_DIR="${planar_samples_dir}")
 add_dependencies(integration_planar_target_cli edgepose)
+
+# Fixed memory in our own code (OpenCV's internal allocations are marked at each call).
+if(EDGEPOSE_BUILD_ALLOC_TESTS)
+  edgepose_test(alloc_planar_target LABEL alloc SOURCES alloc/planar_target_alloc_test.cpp $<TARGET_OBJECTS:edgepose_alloc_counter>
+                DEPS edgepose::est_planar_target Eigen3::Eigen)
+  target_compile_definitions(alloc_planar_target PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  target_include_directories(alloc_planar_target PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/alloc)
+  target_compile_options(alloc_planar_target PRIVATE -UNDEBUG)
+endif()
