@@ -32,3 +32,12 @@ if(EDGEPOSE_BUILD_ALLOC_TESTS)
   target_include_directories(alloc_planar_target PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/alloc)
   target_compile_options(alloc_planar_target PRIVATE -UNDEBUG)
 endif()
+
+# Frame times (label bench, off by default like the peer benchmarks):
+#   cmake --preset host-sim -DEDGEPOSE_BUILD_BENCHMARKS=ON && ctest --test-dir build/host-sim -L bench -R PlanarTarget -V
+if(EDGEPOSE_BUILD_BENCHMARKS)
+  edgepose_test(bench_planar_target LABEL bench SOURCES bench/planar_target_bench.cpp
+                DEPS edgepose::est_planar_target edgepose_dep::opencv)
+  target_include_directories(bench_planar_target PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+  target_compile_definitions(bench_planar_target PRIVATE EDGEPOSE_OPENCV_SAMPLES_DIR="${planar_samples_dir}")
+endif()
