@@ -75,10 +75,12 @@ class PlanarTargetPose : public ::testing::Test {
     if (dir.empty()) GTEST_SKIP() << "*** OpenCV samples unavailable: fetch_opencv_samples.sh could not get opencv-doc ***";
     tmpl_ = cv::imread(dir + "/graf1.png", cv::IMREAD_GRAYSCALE);
     other_ = cv::imread(dir + "/baboon.jpg", cv::IMREAD_GRAYSCALE);
+    room_ = cv::imread(dir + "/box_in_scene.png", cv::IMREAD_GRAYSCALE);
     ASSERT_FALSE(tmpl_.empty());
     ASSERT_FALSE(other_.empty());
+    ASSERT_FALSE(room_.empty());
   }
-  cv::Mat tmpl_, other_;
+  cv::Mat tmpl_, other_, room_;
 };
 
 struct Case {
@@ -136,11 +138,12 @@ TEST_F(PlanarTargetPose, ImageWithoutTargetIsNoTarget) {
     pt::PlanarTargetLocator locator(config, {});
     ASSERT_TRUE(locator.configure_template(tmpl_).has_value());
     ASSERT_TRUE(locator.configure_target(kTargetW, kTargetH, camera()).has_value());
-    // A real, strongly textured photograph that does not contain the target, and a blank wall.
-    cv::Mat scene;
+    // Real, textured photographs that do not contain the target, and a blank wall.
+    cv::Mat scene, room;
     cv::resize(other_, scene, cv::Size(kWidth, kHeight));
+    cv::resize(room_, room, cv::Size(kWidth, kHeight));
     const cv::Mat blank(kHeight, kWidth, CV_8UC1, cv::Scalar(128));
-    for (const cv::Mat& img : {scene, blank}) {
+    for (const cv::Mat& img : {scene, room, blank}) {
       auto r = locator.locate(img);
       ASSERT_TRUE(r.has_value());
       EXPECT_FALSE(r->found);

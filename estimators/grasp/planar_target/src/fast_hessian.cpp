@@ -97,8 +97,11 @@ void FastHessian::fill_layer(Layer& layer) noexcept {
     for (int gx = gx0; gx <= gx1; ++gx) {
       const std::int32_t* c = row + gx * step;
       int syy = 0, sxx = 0, sxy = 0;
+#pragma GCC unroll 16
       for (int k = 0; k < 8; ++k) syy += yy[static_cast<std::size_t>(k)].weight * c[yy[static_cast<std::size_t>(k)].offset];
+#pragma GCC unroll 16
       for (int k = 0; k < 8; ++k) sxx += xx[static_cast<std::size_t>(k)].weight * c[xx[static_cast<std::size_t>(k)].offset];
+#pragma GCC unroll 16
       for (int k = 0; k < 16; ++k) sxy += xy[static_cast<std::size_t>(k)].weight * c[xy[static_cast<std::size_t>(k)].offset];
       const float dxx = static_cast<float>(sxx) * inv_area;
       const float dyy = static_cast<float>(syy) * inv_area;
