@@ -77,8 +77,8 @@ void BinaryMatcher::match(const cv::Mat& query, const cv::Mat& train, const Matc
   }
 }
 
-void BinaryMatcher::match_guided(const cv::Mat& query, const std::vector<cv::Point2f>& predicted, const cv::Mat& train,
-                                 const std::vector<cv::KeyPoint>& train_points, float radius_px,
+void BinaryMatcher::match_guided(const cv::Mat& query, std::span<const cv::Point2f> predicted, const cv::Mat& train,
+                                 std::span<const cv::KeyPoint> train_points, float radius_px,
                                  const MatchConfig& config, std::vector<Match>& out) noexcept {
   out.clear();
   const int nt = std::min(train.rows, static_cast<int>(train_points.size()));

@@ -35,11 +35,14 @@ PlanarTargetLocator::PlanarTargetLocator(const Config& config, const Capacity& c
   const int features = config_.detector == Detector::orb ? std::min(config_.orb_features, capacity.max_keypoints)
                                                            : capacity.max_keypoints;
   orb_ = cv::ORB::create(features, config_.fast_hessian.orb_scale_factor, config_.fast_hessian.orb_levels);
-  const auto n = static_cast<std::size_t>(capacity.max_keypoints);
-  grey_.create(capacity.max_height, capacity.max_width, CV_8UC1);
+  const auto n = static_cast<std::size_t>(capacity.max_keypoints) * kMaxChannels;
+  for (cv::Mat& c : channel_buf_) c.create(capacity.max_height, capacity.max_width, CV_8UC1);
   image_points_.reserve(n);
-  image_descriptors_.create(static_cast<int>(n), 32, CV_8UC1);
+  scratch_points_.reserve(static_cast<std::size_t>(capacity.max_keypoints));
+  image_storage_.create(static_cast<int>(n), 32, CV_8UC1);
+  template_storage_.create(static_cast<int>(n), 32, CV_8UC1);
   matches_.reserve(n);
+  scratch_matches_.reserve(n);
   predicted_.reserve(n);
   src_.reserve(n);
   dst_.reserve(n);
@@ -50,7 +53,7 @@ PlanarTargetLocator::PlanarTargetLocator(const Config& config, const Capacity& c
   template_points_.reserve(n);
 }
 
-core::Status PlanarTargetLocator::to_grey(const cv::Mat& image, cv::Mat& grey, bool rgb) noexcept {
+core::Status PlanarTargetLocator::prepare(const cv::Mat& image, bool rgb) noexcept {
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
     return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "expected an 8-bit grey or BGR image"));
   }
@@ -58,55 +61,123 @@ core::Status PlanarTargetLocator::to_grey(const cv::Mat& image, cv::Mat& grey, b
     return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "image %dx%d exceeds capacity %dx%d",
                                        image.cols, image.rows, capacity_.max_width, capacity_.max_height));
   }
-  // Preprocessing plug-in point: deblurring and colour-invariant channels go here (configure
-  // rejects them until they are built), each writing the grey image the detector sees.
-  // A view into the preallocated buffer: same type, smaller size, so nothing is allocated.
-  grey = grey_(cv::Rect(0, 0, image.cols, image.rows));
-  try {
-    if (image.channels() == 3) {
-      cv::cvtColor(image, grey, rgb ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
-    } else if (image.data != grey.data) {
-      image.copyTo(grey);
+  // Views into the preallocated buffers: same type, smaller size, so nothing is allocated.
+  const cv::Rect roi(0, 0, image.cols, image.rows);
+  for (int c = 0; c < kMaxChannels; ++c) channels_[static_cast<std::size_t>(c)] = channel_buf_[static_cast<std::size_t>(c)](roi);
+  // Preprocessing plug-in point: deblurring goes here (configure rejects it until it is built).
+  if (image.channels() == 1) {
+    n_channels_ = 1;
+    if (image.data != channels_[0].data) image.copyTo(channels_[0]);
+    return {};
+  }
+  if (config_.preprocess.colour == ColourModel::grey) {
+    n_channels_ = 1;
+    try {
+      cv::cvtColor(image, channels_[0], rgb ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
+    } catch (const cv::Exception& e) {
+      return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "OpenCV: %s", e.msg.c_str()));
     }
-  } catch (const cv::Exception& e) {
-    return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "OpenCV: %s", e.msg.c_str()));
+    return {};
+  }
+  // Gaussian colour model (Geusebroek et al., "Color invariance", IEEE PAMI 23(12), 2001):
+  // E = 0.06 R + 0.63 G + 0.27 B, E_lambda = 0.30 R + 0.04 G - 0.35 B. Channel 0 is E, channel 1
+  // the intensity-normalised yellow-blue invariant C_lambda = E_lambda / E (sec. 5), so that
+  // regions of equal grey but different colour keep an edge between them.
+  n_channels_ = 2;
+  const int r_at = rgb ? 0 : 2;
+  const int b_at = rgb ? 2 : 0;
+  for (int y = 0; y < image.rows; ++y) {
+    const std::uint8_t* px = image.ptr<std::uint8_t>(y);
+    std::uint8_t* e_out = channels_[0].ptr<std::uint8_t>(y);
+    std::uint8_t* c_out = channels_[1].ptr<std::uint8_t>(y);
+    for (int x = 0; x < image.cols; ++x, px += 3) {
+      const float R = px[r_at], G = px[1], B = px[b_at];
+      const float E = 0.06f * R + 0.63f * G + 0.27f * B;
+      const float El = 0.30f * R + 0.04f * G - 0.35f * B;
+      e_out[x] = cv::saturate_cast<std::uint8_t>(E * (1.0f / 0.96f));
+      c_out[x] = cv::saturate_cast<std::uint8_t>(128.0f + kChromaGain * El / (E + kChromaFloor));
+    }
   }
   return {};
 }
 
-core::Status PlanarTargetLocator::detect_describe(const cv::Mat& grey, std::vector<cv::KeyPoint>& points,
-                                                  cv::Mat& descriptors) noexcept {
-  try {
-    // allocation boundary: ORB's pyramid, its keypoint filtering and the descriptor Mat.
-    if (config_.detector == Detector::fast_hessian) {
-      EDGEPOSE_TRY(fast_hessian_.detect(grey, points));
-      orb_->compute(grey, points, descriptors);
-    } else {
-      orb_->detectAndCompute(grey, cv::noArray(), points, descriptors);
+// Keypoints and descriptors of every prepared channel inside `window`, concatenated; each
+// keypoint's class_id is its channel, `ranges[c]` its rows in `storage`.
+core::Status PlanarTargetLocator::detect_describe(const cv::Rect& window, std::vector<cv::KeyPoint>& points,
+                                                  cv::Mat& storage, cv::Mat& descriptors,
+                                                  std::array<cv::Range, kMaxChannels>& ranges) noexcept {
+  points.clear();
+  int total = 0;
+  const cv::Point2f offset(static_cast<float>(window.x), static_cast<float>(window.y));
+  for (int c = 0; c < kMaxChannels; ++c) {
+    ranges[static_cast<std::size_t>(c)] = cv::Range(total, total);
+    if (c >= n_channels_) continue;
+    const cv::Mat sub = channels_[static_cast<std::size_t>(c)](window);
+    try {
+      // allocation boundary: ORB's pyramid, its keypoint filtering and the descriptor Mat.
+      if (config_.detector == Detector::fast_hessian) {
+        EDGEPOSE_TRY(fast_hessian_.detect(sub, scratch_points_));
+        orb_->compute(sub, scratch_points_, scratch_descriptors_);
+      } else {
+        orb_->detectAndCompute(sub, cv::noArray(), scratch_points_, scratch_descriptors_);
+      }
+    } catch (const cv::Exception& e) {
+      return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "OpenCV: %s", e.msg.c_str()));
     }
-  } catch (const cv::Exception& e) {
-    return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "OpenCV: %s", e.msg.c_str()));
+    if (scratch_descriptors_.rows != static_cast<int>(scratch_points_.size())) continue;
+    const int k = std::min(scratch_descriptors_.rows, storage.rows - total);
+    if (k <= 0) continue;
+    scratch_descriptors_.rowRange(0, k).copyTo(storage.rowRange(total, total + k));
+    for (int i = 0; i < k; ++i) {
+      cv::KeyPoint kp = scratch_points_[static_cast<std::size_t>(i)];
+      kp.pt += offset;
+      kp.class_id = c;
+      points.push_back(kp);
+    }
+    ranges[static_cast<std::size_t>(c)] = cv::Range(total, total + k);
+    total += k;
   }
-  if (descriptors.rows != static_cast<int>(points.size())) points.clear();
+  descriptors = storage.rowRange(0, total);
   return {};
+}
+
+// Matches channel by channel (a keypoint only matches one found in the same channel).
+void PlanarTargetLocator::match_channels(bool guided, float radius_px) noexcept {
+  matches_.clear();
+  for (int c = 0; c < kMaxChannels; ++c) {
+    const cv::Range tr = template_ranges_[static_cast<std::size_t>(c)];
+    const cv::Range ir = image_ranges_[static_cast<std::size_t>(c)];
+    if (tr.size() == 0 || ir.size() == 0) continue;
+    const cv::Mat q = template_descriptors_.rowRange(tr);
+    const cv::Mat t = image_descriptors_.rowRange(ir);
+    if (guided) {
+      matcher_.match_guided(q, std::span<const cv::Point2f>(predicted_).subspan(static_cast<std::size_t>(tr.start), static_cast<std::size_t>(tr.size())),
+                            t, std::span<const cv::KeyPoint>(image_points_).subspan(static_cast<std::size_t>(ir.start), static_cast<std::size_t>(ir.size())),
+                            radius_px, config_.match, scratch_matches_);
+    } else {
+      matcher_.match(q, t, config_.match, scratch_matches_);
+    }
+    for (const Match& m : scratch_matches_) {
+      if (matches_.size() < matches_.capacity()) matches_.push_back({m.query + tr.start, m.train + ir.start, m.distance});
+    }
+  }
 }
 
 core::Status PlanarTargetLocator::configure_template(const cv::Mat& template_image) noexcept {
   have_template_ = false;
   have_track_ = false;
-  if (config_.preprocess.deblur != Deblur::off || config_.preprocess.colour != ColourModel::grey) {
-    return core::fail(core::make_error(core::Errc::unsupported, kWhere, "deblurring / colour invariants are not built yet"));
+  if (config_.preprocess.deblur != Deblur::off) {
+    return core::fail(core::make_error(core::Errc::unsupported, kWhere, "deblurring is not built yet"));
   }
-  cv::Mat grey;
-  EDGEPOSE_TRY(to_grey(template_image, grey));
-  EDGEPOSE_TRY(detect_describe(grey, template_points_, template_descriptors_));
+  EDGEPOSE_TRY(prepare(template_image, false));
+  EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, template_image.cols, template_image.rows), template_points_,
+                               template_storage_, template_descriptors_, template_ranges_));
   if (static_cast<int>(template_points_.size()) < config_.min_template_keypoints) {
     return core::fail(core::make_error(core::Errc::invalid_argument, kWhere,
                                        "template has %zu usable features, need >= %d (use a more textured template)",
                                        template_points_.size(), config_.min_template_keypoints));
   }
-  template_descriptors_ = template_descriptors_.clone();  // own it (ORB may reuse its buffer)
-  template_size_ = grey.size();
+  template_size_ = template_image.size();
   have_template_ = true;
   if (have_target_) {
     have_target_ = false;  // object points depend on the template: the caller sets the target again
@@ -164,8 +235,7 @@ bool PlanarTargetLocator::fit_and_refine(HomographyEstimate& est) noexcept {
     float radius = config_.refine_radius_px;
     for (int pass = 0; pass < config_.refine_iterations; ++pass) {
       predict(Hx);
-      matcher_.match_guided(template_descriptors_, predicted_, image_descriptors_, image_points_, radius,
-                            config_.match, matches_);
+      match_channels(true, radius);
       collect(matches_);
       // Keep those that the current H already explains to within the window, then refit.
       std::size_t kept = 0;
@@ -237,9 +307,13 @@ bool PlanarTargetLocator::plausible(const HomographyEstimate& est) const noexcep
 
 core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::locate_homography(
     const cv::Mat& image) noexcept {
+  return homography_impl(image, false);
+}
+
+core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homography_impl(const cv::Mat& image,
+                                                                                            bool rgb) noexcept {
   if (!have_template_) return core::fail(core::make_error(core::Errc::invalid_state, kWhere, "no template configured"));
-  cv::Mat grey;
-  EDGEPOSE_TRY(to_grey(image, grey));
+  EDGEPOSE_TRY(prepare(image, rgb));
   HomographyEstimate est;
   // Tracking: detect only in a window around the predicted target, match near the prediction.
   if (config_.tracking && have_track_) {
@@ -253,13 +327,11 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::locat
     const float m = config_.track_margin_px;
     const cv::Rect window = cv::Rect(cv::Point(static_cast<int>(x0 - m), static_cast<int>(y0 - m)),
                                      cv::Point(static_cast<int>(x1 + m), static_cast<int>(y1 + m))) &
-                            cv::Rect(0, 0, grey.cols, grey.rows);
+                            cv::Rect(0, 0, image.cols, image.rows);
     if (window.width >= 64 && window.height >= 64) {
-      EDGEPOSE_TRY(detect_describe(grey(window), image_points_, image_descriptors_));
-      for (cv::KeyPoint& kp : image_points_) kp.pt += cv::Point2f(static_cast<float>(window.x), static_cast<float>(window.y));
+      EDGEPOSE_TRY(detect_describe(window, image_points_, image_storage_, image_descriptors_, image_ranges_));
       predict(last_H_);
-      matcher_.match_guided(template_descriptors_, predicted_, image_descriptors_, image_points_,
-                            config_.track_radius_px, config_.match, matches_);
+      match_channels(true, config_.track_radius_px);
       est.keypoints = static_cast<int>(image_points_.size());
       est.matches = static_cast<int>(matches_.size());
       est.tracked = true;
@@ -272,8 +344,9 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::locat
     }
   }
   have_track_ = false;
-  EDGEPOSE_TRY(detect_describe(grey, image_points_, image_descriptors_));
-  matcher_.match(template_descriptors_, image_descriptors_, config_.match, matches_);
+  EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, image.cols, image.rows), image_points_, image_storage_,
+                               image_descriptors_, image_ranges_));
+  match_channels(false, 0.0f);
   est.keypoints = static_cast<int>(image_points_.size());
   est.matches = static_cast<int>(matches_.size());
   if (fit_and_refine(est) && plausible(est)) {
@@ -287,6 +360,10 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::locat
 }
 
 core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate(const cv::Mat& image) noexcept {
+  return locate_impl(image, false);
+}
+
+core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate_impl(const cv::Mat& image, bool rgb) noexcept {
   if (!have_target_) return core::fail(core::make_error(core::Errc::invalid_state, kWhere, "no target configured"));
   if (image.cols != camera_.width || image.rows != camera_.height) {
     return core::fail(core::make_error(core::Errc::invalid_argument, kWhere,
@@ -294,7 +371,7 @@ core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate(const cv::
                                        camera_.width, camera_.height));
   }
   Result out;
-  auto est = locate_homography(image);
+  auto est = homography_impl(image, rgb);
   if (!est) return core::fail(est.error());
   out.homography = *est;
   if (!est->found) return out;
@@ -334,12 +411,7 @@ core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate(const core
   // A header over the caller's buffer: no copy, no allocation.
   const cv::Mat view(static_cast<int>(image.height), static_cast<int>(image.width), type,
                      const_cast<std::byte*>(image.data), image.stride_bytes);
-  if (image.format == core::PixelFormat::rgb8) {
-    cv::Mat grey;
-    EDGEPOSE_TRY(to_grey(view, grey, true));
-    return locate(grey);  // grey already lies in the workspace: to_grey does not copy it again
-  }
-  return locate(view);
+  return locate_impl(view, image.format == core::PixelFormat::rgb8);
 }
 
 }  // namespace edgepose::est::planar_target

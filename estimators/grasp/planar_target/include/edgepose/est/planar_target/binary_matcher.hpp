@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -34,8 +35,8 @@ class BinaryMatcher {
 
   /// Guided: query i only against train points within `radius_px` of predicted[i]; the ratio
   /// test runs among those candidates; no cross check (the window already disambiguates).
-  void match_guided(const cv::Mat& query, const std::vector<cv::Point2f>& predicted, const cv::Mat& train,
-                    const std::vector<cv::KeyPoint>& train_points, float radius_px, const MatchConfig& config,
+  void match_guided(const cv::Mat& query, std::span<const cv::Point2f> predicted, const cv::Mat& train,
+                    std::span<const cv::KeyPoint> train_points, float radius_px, const MatchConfig& config,
                     std::vector<Match>& out) noexcept;
 
   static int hamming(const std::uint8_t* a, const std::uint8_t* b) noexcept;

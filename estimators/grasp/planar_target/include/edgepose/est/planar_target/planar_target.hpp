@@ -26,10 +26,14 @@ enum class Detector : std::uint8_t {
   orb,           ///< OpenCV's ORB: FAST + Harris ranking on a pyramid, rBRIEF
 };
 
-/// Preprocessing stages run before detection, in this order. Only `off` / `grey` are built
-/// today; the others are the planned plug-in points (configure() answers `unsupported`).
+/// Preprocessing stages run before detection. Deblurring is a planned plug-in point
+/// (configure_template() answers `unsupported` for anything but `off`).
 enum class Deblur : std::uint8_t { off, wiener, richardson_lucy };
-enum class ColourModel : std::uint8_t { grey, geusebroek_e };  ///< grey: BT.601 luma
+/// What the detector sees: `grey` (BT.601 luma, one channel) or `geusebroek_e`: the Gaussian
+/// colour model's intensity E and the invariant C_lambda = E_lambda / E (two channels, each
+/// detected and matched separately), so equal-grey regions of different colour stay distinct.
+/// Grey input images always give one channel.
+enum class ColourModel : std::uint8_t { grey, geusebroek_e };
 
 struct PreprocessConfig {
   Deblur deblur = Deblur::off;
@@ -63,7 +67,7 @@ class PlanarTargetLocator {
   struct Capacity {
     int max_width = 1920;
     int max_height = 1080;
-    int max_keypoints = 2000;  ///< per image and per template
+    int max_keypoints = 2000;  ///< per channel, image and template
   };
   /// Template -> image homography and its evidence.
   struct HomographyEstimate {
@@ -112,8 +116,15 @@ class PlanarTargetLocator {
   int template_keypoints() const noexcept { return static_cast<int>(template_points_.size()); }
 
  private:
-  core::Status to_grey(const cv::Mat& image, cv::Mat& grey, bool rgb = false) noexcept;
-  core::Status detect_describe(const cv::Mat& grey, std::vector<cv::KeyPoint>& points, cv::Mat& descriptors) noexcept;
+  static constexpr int kMaxChannels = 2;
+  static constexpr float kChromaGain = 60.0f;   ///< C_lambda -> 8 bit: 128 + gain x C_lambda
+  static constexpr float kChromaFloor = 8.0f;   ///< added to E so dark pixels do not blow up C_lambda
+  core::Status prepare(const cv::Mat& image, bool rgb) noexcept;
+  core::Status detect_describe(const cv::Rect& window, std::vector<cv::KeyPoint>& points, cv::Mat& storage,
+                               cv::Mat& descriptors, std::array<cv::Range, kMaxChannels>& ranges) noexcept;
+  void match_channels(bool guided, float radius_px) noexcept;
+  core::Result<HomographyEstimate> homography_impl(const cv::Mat& image, bool rgb) noexcept;
+  core::Result<Result> locate_impl(const cv::Mat& image, bool rgb) noexcept;
   bool fit_and_refine(HomographyEstimate& est) noexcept;
   bool plausible(const HomographyEstimate& est) const noexcept;
   void predict(const cv::Matx33d& H) noexcept;
@@ -127,7 +138,9 @@ class PlanarTargetLocator {
   // Template
   cv::Size template_size_;
   std::vector<cv::KeyPoint> template_points_;
-  cv::Mat template_descriptors_;
+  cv::Mat template_storage_;      ///< rows: descriptors of every channel
+  cv::Mat template_descriptors_;  ///< view of the rows in use
+  std::array<cv::Range, kMaxChannels> template_ranges_{};
   float metres_per_px_x_ = 0.0f;  ///< template pixel -> target metres
   float metres_per_px_y_ = 0.0f;
   bool have_template_ = false;
@@ -137,10 +150,17 @@ class PlanarTargetLocator {
   bool have_track_ = false;
   cv::Matx33d last_H_ = cv::Matx33d::eye();
   // Workspace: reserved at construction, cleared per frame.
-  cv::Mat grey_;
+  std::array<cv::Mat, kMaxChannels> channel_buf_;  ///< capacity-sized 8-bit planes
+  std::array<cv::Mat, kMaxChannels> channels_;     ///< views of the current image's size
+  int n_channels_ = 1;
   std::vector<cv::KeyPoint> image_points_;
+  std::vector<cv::KeyPoint> scratch_points_;
+  cv::Mat scratch_descriptors_;
+  cv::Mat image_storage_;
   cv::Mat image_descriptors_;
+  std::array<cv::Range, kMaxChannels> image_ranges_{};
   std::vector<Match> matches_;
+  std::vector<Match> scratch_matches_;
   std::vector<cv::Point2f> predicted_;
   std::vector<cv::Point2f> src_;
   std::vector<cv::Point2f> dst_;
