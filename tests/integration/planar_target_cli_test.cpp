@@ -82,6 +82,28 @@ TEST_F(TargetCli, JsonPoseOfARenderedViewAndNoPoseWithoutTheTarget) {
   EXPECT_TRUE(missing["T"].is_null()) << line;  // never a pose
 }
 
+// A real photograph: OpenCV's box.png template in box_in_scene.png (the scene of its
+// feature-homography tutorial; no ground-truth pose ships with it). Both detectors must find it,
+// fit it to under 2 px RMS, and agree with each other on where it is.
+TEST_F(TargetCli, RealPhotographBothDetectorsAgree) {
+  write_bytes(dir_ + "/K512.yaml",
+              "%YAML:1.0\n---\nimage_width: 512\nimage_height: 384\ncamera_matrix: !!opencv-matrix\n   rows: 3\n"
+              "   cols: 3\n   dt: d\n   data: [ 500., 0., 256., 0., 500., 192., 0., 0., 1. ]\n");
+  std::vector<nlohmann::json> poses;
+  for (const char* detector : {"fast-hessian", "orb"}) {
+    const CliResult r = run_cli({"target", "locate", "--template", samples_ + "/box.png", "--target-size-m", "0.1", "0.07",
+                                 "--camera", dir_ + "/K512.yaml", samples_ + "/box_in_scene.png", "--detector", detector,
+                                 "--json"}, 60000);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    poses.push_back(nlohmann::json::parse(r.out));
+    ASSERT_TRUE(poses.back()["found"].get<bool>()) << detector << ": " << r.out;
+    EXPECT_LT(poses.back()["reproj_px"].get<double>(), 2.0) << detector;
+  }
+  const cv::Vec3d t0(poses[0]["T"][0][3], poses[0]["T"][1][3], poses[0]["T"][2][3]);
+  const cv::Vec3d t1(poses[1]["T"][0][3], poses[1]["T"][1][3], poses[1]["T"][2][3]);
+  EXPECT_LT(cv::norm(t0 - t1), 0.05 * cv::norm(t0)) << t0 << " vs " << t1;
+}
+
 TEST_F(TargetCli, BadInputsAreOneLineUsageErrors) {
   auto one_line = [](const CliResult& r, const std::string& mention) {
     EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -98,6 +120,9 @@ TEST_F(TargetCli, BadInputsAreOneLineUsageErrors) {
   auto a = base();
   a.insert(a.end(), {"--detector", "sift", img});
   one_line(run_cli(a), "--detector");
+  a = base();
+  a.insert(a.end(), {"--colour", "hsv", img});
+  one_line(run_cli(a), "--colour");
   one_line(run_cli(base()), "IMAGE");
   // A missing intrinsics file.
   one_line(run_cli({"target", "locate", "--template", tmpl_, "--target-size-m", "1", "1", "--camera", dir_ + "/none.yaml", img}),

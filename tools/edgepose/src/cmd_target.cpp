@@ -25,7 +25,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: edgepose target locate --template T.png --target-size-m W H --camera K.yaml IMAGE...\n"
-    "                              [--detector fast-hessian|orb] [--no-tracking] [--json]\n\n"
+    "                              [--detector fast-hessian|orb] [--colour grey|invariant] [--no-tracking] [--json]\n\n"
     "Finds the template (a flat textured target of W x H metres, the template's full extent) in each\n"
     "image and prints its pose. K.yaml is OpenCV FileStorage YAML (camera_matrix,\n"
     "distortion_coefficients, image_width, image_height); every image must have that size.\n"
@@ -33,6 +33,8 @@ constexpr const char* kUsage =
     "target origin at the template centre, x right, y down, z into the target), \"inliers\",\n"
     "\"reproj_px\", \"ms\"}; found false gives \"T\": null. Images are a sequence: after a find,\n"
     "the next image is searched around the last pose first (--no-tracking: every image from scratch).\n"
+    "--colour invariant: detect on the Gaussian colour model's E and E_lambda/E channels (colour\n"
+    "images), so regions of equal grey but different colour stay distinct; default grey.\n"
     "Bad arguments, an unreadable or featureless template, a missing K.yaml or an image of the\n"
     "wrong size or format: one line, exit 2.";
 
@@ -47,6 +49,7 @@ struct LocateArgs {
   double height_m = 0.0;
   std::string camera_path;
   std::string detector = "fast-hessian";
+  std::string colour = "grey";
   bool json = false;
   bool tracking = true;
   bool help = false;
@@ -70,10 +73,10 @@ std::string parse(int argc, char** argv, LocateArgs& a) {
       a.json = true;
     } else if (arg == "--no-tracking") {
       a.tracking = false;
-    } else if (arg == "--template" || arg == "--camera" || arg == "--detector") {
+    } else if (arg == "--template" || arg == "--camera" || arg == "--detector" || arg == "--colour") {
       const char* v = value();
       if (v == nullptr) return arg + " needs a value";
-      (arg == "--template" ? a.template_path : arg == "--camera" ? a.camera_path : a.detector) = v;
+      (arg == "--template" ? a.template_path : arg == "--camera" ? a.camera_path : arg == "--detector" ? a.detector : a.colour) = v;
     } else if (arg == "--target-size-m") {
       if (i + 2 >= argc) return "--target-size-m needs two values: W H (metres)";
       if (!parse_metres(argv[i + 1], a.width_m) || !parse_metres(argv[i + 2], a.height_m)) {
@@ -91,6 +94,7 @@ std::string parse(int argc, char** argv, LocateArgs& a) {
   if (a.width_m <= 0.0) return "--target-size-m W H is required";
   if (a.camera_path.empty()) return "--camera K.yaml is required";
   if (a.detector != "fast-hessian" && a.detector != "orb") return "--detector must be fast-hessian or orb, not '" + a.detector + "'";
+  if (a.colour != "grey" && a.colour != "invariant") return "--colour must be grey or invariant, not '" + a.colour + "'";
   if (a.images.empty()) return "expected at least one IMAGE";
   return {};
 }
@@ -139,6 +143,7 @@ int locate(const LocateArgs& a) {
   pt::PlanarTargetLocator::Config config;
   config.detector = a.detector == "orb" ? pt::Detector::orb : pt::Detector::fast_hessian;
   config.tracking = a.tracking;
+  if (a.colour == "invariant") config.preprocess.colour = pt::ColourModel::geusebroek_e;
   pt::PlanarTargetLocator::Capacity capacity;
   capacity.max_width = std::max({camera->width, tmpl.cols, 64});
   capacity.max_height = std::max({camera->height, tmpl.rows, 64});
