@@ -113,15 +113,26 @@ void run_cases(const cv::Mat& tmpl, pt::Detector detector, const char* name) {
     const double dr = rotation_error_deg(r->T_cam_target, T_true);
     std::printf("%s d=%.1f m tilt=%2.0f roll=%3.0f: found=%d inliers=%d reproj=%.2f px  t err %.2f %% of range  R err %.2f deg"
                 "  sigma_t=%.1f mm\n", name, c.distance_m, c.tilt_deg, c.roll_deg, r->found, r->homography.inliers,
-                r->reproj_px, 100.0 * dt / range, dr, 1e3 * std::sqrt(r->covariance.bottomRightCorner<3, 3>().trace()));
+                r->reproj_px, 100.0 * dt / range, dr, 1e3 * std::sqrt(r->covariance.topLeftCorner<3, 3>().trace()));
     if (!r->found) continue;
     ++found;
     EXPECT_EQ(r->status, edgepose::core::PoseStatus::ok);
     EXPECT_LT(dt / range, 0.01) << name << " at " << c.distance_m << " m, tilt " << c.tilt_deg;
     EXPECT_LT(dr, 1.0) << name << " at " << c.distance_m << " m, tilt " << c.tilt_deg;
-    // The reported uncertainty is finite and positive: a usable weight for a filter downstream.
+    // The reported uncertainty is finite, positive, and the true error is within it: |dt| below
+    // 5 sigma_t (+ 0.5 mm for the rendering's own interpolation bias).
     EXPECT_GT(r->covariance(5, 5), 0.0);
     EXPECT_TRUE(std::isfinite(r->covariance(5, 5)));
+    EXPECT_LT(dt, 5.0 * std::sqrt(r->covariance.topLeftCorner<3, 3>().trace()) + 5e-4) << name << " at " << c.distance_m;
+    // As a PoseMsg: target in cam, the same transform, covariance and a quality in (0, 1].
+    const auto msg = pt::PlanarTargetLocator::to_pose(*r, {}, 7);
+    EXPECT_EQ(msg.parent.view(), "cam");
+    EXPECT_EQ(msg.child.view(), "target");
+    EXPECT_TRUE(msg.T_parent_child.matrix().isApprox(r->T_cam_target));
+    EXPECT_TRUE(msg.usable());
+    EXPECT_GT(msg.quality, 0.0f);
+    EXPECT_LE(msg.quality, 1.0f);
+    EXPECT_EQ(msg.sequence, 7u);
   }
   EXPECT_EQ(found, static_cast<int>(std::size(cases))) << name;
 }
@@ -149,6 +160,10 @@ TEST_F(PlanarTargetPose, ImageWithoutTargetIsNoTarget) {
       EXPECT_FALSE(r->found);
       EXPECT_EQ(r->status, edgepose::core::PoseStatus::no_target);
       EXPECT_TRUE(r->T_cam_target.isIdentity());  // never a pose
+      const auto msg = pt::PlanarTargetLocator::to_pose(*r, {}, 1);
+      EXPECT_FALSE(msg.usable());
+      EXPECT_FALSE(msg.has_covariance());
+      EXPECT_EQ(msg.quality, 0.0f);
     }
   }
 }

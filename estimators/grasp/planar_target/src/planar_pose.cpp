@@ -56,8 +56,7 @@ core::Result<PlanarPoseResult> solve_planar_pose(const std::vector<cv::Point3f>&
     cv::solvePnPRefineLM(object_m, image_px, K, camera.distortion, rvec, tvec,
                          cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-10));
     std::vector<cv::Point2f> projected;
-    cv::Mat J;  // 2n x (3 rot + 3 trans + 4 focal/centre + distortion)
-    cv::projectPoints(object_m, rvec, tvec, K, camera.distortion, projected, J);
+    cv::projectPoints(object_m, rvec, tvec, K, camera.distortion, projected);
     double sse = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       const cv::Point2f d = projected[i] - image_px[i];
@@ -65,22 +64,36 @@ core::Result<PlanarPoseResult> solve_planar_pose(const std::vector<cv::Point3f>&
     }
     out.reproj_px = std::sqrt(sse / static_cast<double>(n));
     out.other_reproj_px = std::isfinite(other_err) ? other_err : INFINITY;
+    cv::Matx33d Rcv;
+    cv::Rodrigues(rvec, Rcv);
+    Eigen::Matrix3d R;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) R(r, c) = Rcv(r, c);
+    }
+    const Eigen::Vector3d t(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2));
+    // Gauss-Newton normal matrix in PoseMsg's parameters [t, delta] with T = (R exp(delta), t):
+    // d p_cam / d t = I, d p_cam / d delta = -R [X]x; pinhole projection Jacobian (distortion's
+    // own Jacobian neglected: a small correction for the lenses this targets).
     Eigen::Matrix<double, 6, 6> JtJ = Eigen::Matrix<double, 6, 6>::Zero();
-    for (int r = 0; r < J.rows; ++r) {
-      Eigen::Matrix<double, 6, 1> row;
-      for (int c = 0; c < 6; ++c) row[c] = J.at<double>(r, c);
-      JtJ.noalias() += row * row.transpose();
+    const double fx = camera.K(0, 0), fy = camera.K(1, 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d X(object_m[i].x, object_m[i].y, object_m[i].z);
+      const Eigen::Vector3d p = R * X + t;
+      Eigen::Matrix<double, 2, 3> Jp;
+      Jp << fx / p.z(), 0.0, -fx * p.x() / (p.z() * p.z()), 0.0, fy / p.z(), -fy * p.y() / (p.z() * p.z());
+      Eigen::Matrix3d Xx;
+      Xx << 0.0, -X.z(), X.y(), X.z(), 0.0, -X.x(), -X.y(), X.x(), 0.0;
+      Eigen::Matrix<double, 2, 6> Ji;
+      Ji.leftCols<3>() = Jp;
+      Ji.rightCols<3>() = -Jp * R * Xx;
+      JtJ.noalias() += Ji.transpose() * Ji;
     }
     const double dof = static_cast<double>(2 * n) - 6.0;
     const double sigma2 = dof > 0.0 ? sse / dof : INFINITY;
     const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(JtJ);
     out.covariance = sigma2 * ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity());
-    cv::Matx33d R;
-    cv::Rodrigues(rvec, R);
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) out.T_cam_target(r, c) = R(r, c);
-      out.T_cam_target(r, 3) = tvec.at<double>(r);
-    }
+    out.T_cam_target.topLeftCorner<3, 3>() = R;
+    out.T_cam_target.topRightCorner<3, 1>() = t;
   } catch (const cv::Exception& e) {
     return core::fail(core::make_error(core::Errc::corrupt_data, kWhere, "OpenCV: %s", e.msg.c_str()));
   }

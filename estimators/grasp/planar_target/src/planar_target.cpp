@@ -398,6 +398,23 @@ core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate_impl(const
   return out;
 }
 
+core::PoseMsg PlanarTargetLocator::to_pose(const Result& result, const core::FrameMeta& meta,
+                                           std::uint64_t sequence) noexcept {
+  core::PoseMsg pose;
+  pose.parent = "cam";
+  pose.child = "target";
+  pose.status = result.status;
+  pose.sequence = sequence;
+  pose.t_capture_ns = meta.stamp.t_sample_ns;
+  if (!result.found) return pose;  // identity, NaN covariance, quality 0: nothing to act on
+  pose.T_parent_child.matrix() = result.T_cam_target;
+  pose.covariance = result.covariance;
+  const double by_count = std::min(1.0, result.homography.inliers / 100.0);
+  const double by_fit = result.reproj_px > 1.0 ? 1.0 / result.reproj_px : 1.0;
+  pose.quality = static_cast<float>(by_count * by_fit);
+  return pose;
+}
+
 core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate(const core::ImageView& image) noexcept {
   if (image.empty()) return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "empty image"));
   int type = CV_8UC1;

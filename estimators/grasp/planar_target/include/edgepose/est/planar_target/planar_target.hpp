@@ -87,7 +87,8 @@ class PlanarTargetLocator {
     HomographyEstimate homography;
     /// Camera from target: origin at the template centre, x right, y down, z into the target (m).
     Eigen::Matrix4d T_cam_target = Eigen::Matrix4d::Identity();
-    Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();  ///< rotvec rad, t m
+    /// [tx ty tz rx ry rz] (m, rad; right perturbation), as PoseMsg carries it.
+    Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
     double reproj_px = 0.0;          ///< RMS over the inliers after LM
     double ambiguity_ratio = 0.0;    ///< other IPPE solution's error / chosen one's (>> 1: clear)
   };
@@ -109,6 +110,10 @@ class PlanarTargetLocator {
   core::Result<Result> locate(const cv::Mat& image) noexcept;
   /// Same, on a HAL frame (mono8, bgr8 or rgb8). Errors also: unsupported (other formats).
   core::Result<Result> locate(const core::ImageView& image) noexcept;
+
+  /// The result as a PoseMsg of "target" in "cam" (T_cam_target, covariance); quality is
+  /// min(1, inliers / 100) x min(1, 1 px / reproj_px); status no_target carries no pose.
+  static core::PoseMsg to_pose(const Result& result, const core::FrameMeta& meta, std::uint64_t sequence) noexcept;
 
   /// Forget the last pose: the next frame is searched from scratch.
   void reset_tracking() noexcept { have_track_ = false; }
