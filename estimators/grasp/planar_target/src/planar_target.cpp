@@ -37,6 +37,10 @@ PlanarTargetLocator::PlanarTargetLocator(const Config& config, const Capacity& c
   orb_ = cv::ORB::create(features, config_.fast_hessian.orb_scale_factor, config_.fast_hessian.orb_levels);
   const auto n = static_cast<std::size_t>(capacity.max_keypoints) * kMaxChannels;
   for (cv::Mat& c : channel_buf_) c.create(capacity.max_height, capacity.max_width, CV_8UC1);
+  if (config_.preprocess.deblur == Deblur::richardson_lucy) {
+    deblur_ = std::make_unique<GaussianDeblur>(config_.preprocess.deblur_params, capacity.max_width, capacity.max_height);
+    for (cv::Mat& c : deblur_buf_) c.create(capacity.max_height, capacity.max_width, CV_8UC1);
+  }
   image_points_.reserve(n);
   scratch_points_.reserve(static_cast<std::size_t>(capacity.max_keypoints));
   image_storage_.create(static_cast<int>(n), 32, CV_8UC1);
@@ -61,9 +65,12 @@ core::Status PlanarTargetLocator::prepare(const cv::Mat& image, bool rgb) noexce
     return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "image %dx%d exceeds capacity %dx%d",
                                        image.cols, image.rows, capacity_.max_width, capacity_.max_height));
   }
-  // Views into the preallocated buffers: same type, smaller size, so nothing is allocated.
-  const cv::Rect roi(0, 0, image.cols, image.rows);
-  for (int c = 0; c < kMaxChannels; ++c) channels_[static_cast<std::size_t>(c)] = channel_buf_[static_cast<std::size_t>(c)](roi);
+  // Continuous headers over the preallocated buffers (not ROI views: OpenCV's borders must not
+  // reach into stale pixels of an earlier, larger image). Nothing is allocated.
+  for (int c = 0; c < kMaxChannels; ++c) {
+    channels_[static_cast<std::size_t>(c)] =
+        cv::Mat(image.rows, image.cols, CV_8UC1, channel_buf_[static_cast<std::size_t>(c)].data);
+  }
   // Preprocessing plug-in point: deblurring goes here (configure rejects it until it is built).
   if (image.channels() == 1) {
     n_channels_ = 1;
@@ -108,11 +115,23 @@ core::Status PlanarTargetLocator::detect_describe(const cv::Rect& window, std::v
                                                   std::array<cv::Range, kMaxChannels>& ranges) noexcept {
   points.clear();
   int total = 0;
+  blur_sigma_px_ = 0.0f;
+  deblurred_ = false;
   const cv::Point2f offset(static_cast<float>(window.x), static_cast<float>(window.y));
   for (int c = 0; c < kMaxChannels; ++c) {
     ranges[static_cast<std::size_t>(c)] = cv::Range(total, total);
     if (c >= n_channels_) continue;
-    const cv::Mat sub = channels_[static_cast<std::size_t>(c)](window);
+    cv::Mat sub = channels_[static_cast<std::size_t>(c)](window);
+    if (deblur_) {
+      // The blur is a property of the optics: estimate it on the intensity channel, apply to all.
+      if (c == 0) blur_sigma_px_ = deblur_->estimate_sigma(sub);
+      if (blur_sigma_px_ >= deblur_->config().min_sigma_px) {
+        cv::Mat out(window.height, window.width, CV_8UC1, deblur_buf_[static_cast<std::size_t>(c)].data);
+        EDGEPOSE_TRY(deblur_->deconvolve(sub, blur_sigma_px_, out));
+        sub = out;
+        deblurred_ = true;
+      }
+    }
     try {
       // allocation boundary: ORB's pyramid, its keypoint filtering and the descriptor Mat.
       if (config_.detector == Detector::fast_hessian) {
@@ -166,8 +185,8 @@ void PlanarTargetLocator::match_channels(bool guided, float radius_px) noexcept 
 core::Status PlanarTargetLocator::configure_template(const cv::Mat& template_image) noexcept {
   have_template_ = false;
   have_track_ = false;
-  if (config_.preprocess.deblur != Deblur::off) {
-    return core::fail(core::make_error(core::Errc::unsupported, kWhere, "deblurring is not built yet"));
+  if (config_.preprocess.deblur == Deblur::wiener) {
+    return core::fail(core::make_error(core::Errc::unsupported, kWhere, "Wiener deblurring is not built yet (use richardson_lucy)"));
   }
   EDGEPOSE_TRY(prepare(template_image, false));
   EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, template_image.cols, template_image.rows), template_points_,
@@ -330,6 +349,8 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homog
                             cv::Rect(0, 0, image.cols, image.rows);
     if (window.width >= 64 && window.height >= 64) {
       EDGEPOSE_TRY(detect_describe(window, image_points_, image_storage_, image_descriptors_, image_ranges_));
+      est.blur_sigma_px = blur_sigma_px_;
+      est.deblurred = deblurred_;
       predict(last_H_);
       match_channels(true, config_.track_radius_px);
       est.keypoints = static_cast<int>(image_points_.size());
@@ -346,6 +367,8 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homog
   have_track_ = false;
   EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, image.cols, image.rows), image_points_, image_storage_,
                                image_descriptors_, image_ranges_));
+  est.blur_sigma_px = blur_sigma_px_;
+  est.deblurred = deblurred_;
   match_channels(false, 0.0f);
   est.keypoints = static_cast<int>(image_points_.size());
   est.matches = static_cast<int>(matches_.size());

@@ -17,6 +17,7 @@
 #include "edgepose/core/views.hpp"
 #include "edgepose/est/planar_target/binary_matcher.hpp"
 #include "edgepose/est/planar_target/camera_intrinsics.hpp"
+#include "edgepose/est/planar_target/deblur.hpp"
 #include "edgepose/est/planar_target/fast_hessian.hpp"
 
 namespace edgepose::est::planar_target {
@@ -26,8 +27,9 @@ enum class Detector : std::uint8_t {
   orb,           ///< OpenCV's ORB: FAST + Harris ranking on a pyramid, rBRIEF
 };
 
-/// Preprocessing stages run before detection. Deblurring is a planned plug-in point
-/// (configure_template() answers `unsupported` for anything but `off`).
+/// Deblurring before detection: `richardson_lucy` estimates a Gaussian defocus blur on each
+/// detection window and deconvolves when it exceeds DeblurConfig::min_sigma_px (GaussianDeblur);
+/// `wiener` is a planned plug-in point (configure_template() answers `unsupported`).
 enum class Deblur : std::uint8_t { off, wiener, richardson_lucy };
 /// What the detector sees: `grey` (BT.601 luma, one channel) or `geusebroek_e`: the Gaussian
 /// colour model's intensity E and the invariant C_lambda = E_lambda / E (two channels, each
@@ -37,6 +39,7 @@ enum class ColourModel : std::uint8_t { grey, geusebroek_e };
 
 struct PreprocessConfig {
   Deblur deblur = Deblur::off;
+  DeblurConfig deblur_params;
   ColourModel colour = ColourModel::grey;
 };
 
@@ -80,6 +83,8 @@ class PlanarTargetLocator {
     int inliers = 0;                 ///< after guided refinement
     double inlier_ratio = 0.0;
     double homography_rms_px = 0.0;  ///< over the inliers
+    float blur_sigma_px = 0.0f;      ///< estimated defocus (Deblur::richardson_lucy only)
+    bool deblurred = false;          ///< the detector saw the deconvolved image
   };
   struct Result {
     bool found = false;              ///< false: no pose (status no_target), fields below unset
@@ -157,6 +162,10 @@ class PlanarTargetLocator {
   // Workspace: reserved at construction, cleared per frame.
   std::array<cv::Mat, kMaxChannels> channel_buf_;  ///< capacity-sized 8-bit planes
   std::array<cv::Mat, kMaxChannels> channels_;     ///< views of the current image's size
+  std::unique_ptr<GaussianDeblur> deblur_;         ///< only with Deblur::richardson_lucy
+  std::array<cv::Mat, kMaxChannels> deblur_buf_;   ///< its capacity-sized outputs
+  float blur_sigma_px_ = 0.0f;
+  bool deblurred_ = false;
   int n_channels_ = 1;
   std::vector<cv::KeyPoint> image_points_;
   std::vector<cv::KeyPoint> scratch_points_;
