@@ -123,6 +123,9 @@ TEST_F(TargetCli, BadInputsAreOneLineUsageErrors) {
   a = base();
   a.insert(a.end(), {"--colour", "hsv", img});
   one_line(run_cli(a), "--colour");
+  a = base();
+  a.insert(a.end(), {"--deblur", "wiener", img});
+  one_line(run_cli(a), "--deblur");
   one_line(run_cli(base()), "IMAGE");
   // A missing intrinsics file.
   one_line(run_cli({"target", "locate", "--template", tmpl_, "--target-size-m", "1", "1", "--camera", dir_ + "/none.yaml", img}),

@@ -25,7 +25,8 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: edgepose target locate --template T.png --target-size-m W H --camera K.yaml IMAGE...\n"
-    "                              [--detector fast-hessian|orb] [--colour grey|invariant] [--no-tracking] [--json]\n\n"
+    "                              [--detector fast-hessian|orb] [--colour grey|invariant]\n"
+    "                              [--deblur off|rl] [--no-tracking] [--json]\n\n"
     "Finds the template (a flat textured target of W x H metres, the template's full extent) in each\n"
     "image and prints its pose. K.yaml is OpenCV FileStorage YAML (camera_matrix,\n"
     "distortion_coefficients, image_width, image_height); every image must have that size.\n"
@@ -35,6 +36,8 @@ constexpr const char* kUsage =
     "the next image is searched around the last pose first (--no-tracking: every image from scratch).\n"
     "--colour invariant: detect on the Gaussian colour model's E and E_lambda/E channels (colour\n"
     "images), so regions of equal grey but different colour stay distinct; default grey.\n"
+    "--deblur rl: estimate the defocus blur of each search window and, when it exceeds 1.2 px,\n"
+    "Richardson-Lucy deconvolve it before detection; default off.\n"
     "Bad arguments, an unreadable or featureless template, a missing K.yaml or an image of the\n"
     "wrong size or format: one line, exit 2.";
 
@@ -50,6 +53,7 @@ struct LocateArgs {
   std::string camera_path;
   std::string detector = "fast-hessian";
   std::string colour = "grey";
+  std::string deblur = "off";
   bool json = false;
   bool tracking = true;
   bool help = false;
@@ -73,10 +77,12 @@ std::string parse(int argc, char** argv, LocateArgs& a) {
       a.json = true;
     } else if (arg == "--no-tracking") {
       a.tracking = false;
-    } else if (arg == "--template" || arg == "--camera" || arg == "--detector" || arg == "--colour") {
+    } else if (arg == "--template" || arg == "--camera" || arg == "--detector" || arg == "--colour" ||
+               arg == "--deblur") {
       const char* v = value();
       if (v == nullptr) return arg + " needs a value";
-      (arg == "--template" ? a.template_path : arg == "--camera" ? a.camera_path : arg == "--detector" ? a.detector : a.colour) = v;
+      (arg == "--template" ? a.template_path : arg == "--camera" ? a.camera_path : arg == "--detector" ? a.detector
+                                                                                            : arg == "--colour" ? a.colour : a.deblur) = v;
     } else if (arg == "--target-size-m") {
       if (i + 2 >= argc) return "--target-size-m needs two values: W H (metres)";
       if (!parse_metres(argv[i + 1], a.width_m) || !parse_metres(argv[i + 2], a.height_m)) {
@@ -95,6 +101,7 @@ std::string parse(int argc, char** argv, LocateArgs& a) {
   if (a.camera_path.empty()) return "--camera K.yaml is required";
   if (a.detector != "fast-hessian" && a.detector != "orb") return "--detector must be fast-hessian or orb, not '" + a.detector + "'";
   if (a.colour != "grey" && a.colour != "invariant") return "--colour must be grey or invariant, not '" + a.colour + "'";
+  if (a.deblur != "off" && a.deblur != "rl") return "--deblur must be off or rl, not '" + a.deblur + "'";
   if (a.images.empty()) return "expected at least one IMAGE";
   return {};
 }
@@ -144,6 +151,7 @@ int locate(const LocateArgs& a) {
   config.detector = a.detector == "orb" ? pt::Detector::orb : pt::Detector::fast_hessian;
   config.tracking = a.tracking;
   if (a.colour == "invariant") config.preprocess.colour = pt::ColourModel::geusebroek_e;
+  if (a.deblur == "rl") config.preprocess.deblur = pt::Deblur::richardson_lucy;
   pt::PlanarTargetLocator::Capacity capacity;
   capacity.max_width = std::max({camera->width, tmpl.cols, 64});
   capacity.max_height = std::max({camera->height, tmpl.rows, 64});
@@ -171,6 +179,7 @@ int locate(const LocateArgs& a) {
           .add("inliers", static_cast<std::uint64_t>(r->homography.inliers))
           .add_raw("reproj_px", r->found ? std::to_string(r->reproj_px) : "null")
           .add("ms", ms).add("tracked", r->homography.tracked);
+      if (a.deblur != "off") j.add("blur_sigma_px", static_cast<double>(r->homography.blur_sigma_px)).add("deblurred", r->homography.deblurred);
       std::puts(j.str().c_str());
     } else if (r->found) {
       const auto& T = r->T_cam_target;
