@@ -63,6 +63,29 @@ TEST(PlanarTargetBench, FrameTimes1280x720) {
     std::printf("%-12s from scratch %.1f ms, tracking %.1f ms (median of %d, one thread)\n",
                 det == pt::Detector::orb ? "orb" : "fast-hessian", median(scratch), median(track), kFrames);
   }
+  // Deblurring on a view blurred by sigma 2.5 px (fast-hessian), from scratch and tracking.
+  cv::Mat blurred;
+  cv::GaussianBlur(img, blurred, cv::Size(0, 0), 2.5);
+  {
+    std::vector<double> scratch, track;
+    for (bool tracking : {false, true}) {
+      pt::PlanarTargetLocator::Config c;
+      c.tracking = tracking;
+      c.preprocess.deblur = pt::Deblur::richardson_lucy;
+      pt::PlanarTargetLocator loc(c, {});
+      ASSERT_TRUE(loc.configure_template(tmpl).has_value());
+      ASSERT_TRUE(loc.configure_target(0.8, 0.64, cam).has_value());
+      ASSERT_TRUE(loc.locate(blurred)->found);
+      for (int i = 0; i < kFrames; ++i) {
+        const auto t0 = Clock::now();
+        auto r = loc.locate(blurred);
+        (tracking ? track : scratch).push_back(ms_since(t0));
+        ASSERT_TRUE(r && r->found && r->homography.deblurred);
+      }
+    }
+    std::printf("%-12s from scratch %.1f ms, tracking %.1f ms (fast-hessian + Richardson-Lucy, blur 2.5 px)\n", "deblur",
+                median(scratch), median(track));
+  }
   auto orb = cv::ORB::create(1000);
   std::vector<cv::KeyPoint> kt;
   cv::Mat dt;
