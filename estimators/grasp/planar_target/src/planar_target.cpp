@@ -35,15 +35,16 @@ PlanarTargetLocator::PlanarTargetLocator(const Config& config, const Capacity& c
   const int features = config_.detector == Detector::orb ? std::min(config_.orb_features, capacity.max_keypoints)
                                                            : capacity.max_keypoints;
   orb_ = cv::ORB::create(features, config_.fast_hessian.orb_scale_factor, config_.fast_hessian.orb_levels);
-  const auto n = static_cast<std::size_t>(capacity.max_keypoints) * kMaxChannels;
+  const auto n_image = static_cast<std::size_t>(capacity.max_keypoints) * kMaxChannels;
+  const auto n = n_image * static_cast<std::size_t>(std::max(1, config_.template_levels));  // template side
   for (cv::Mat& c : channel_buf_) c.create(capacity.max_height, capacity.max_width, CV_8UC1);
   if (config_.preprocess.deblur == Deblur::richardson_lucy) {
     deblur_ = std::make_unique<GaussianDeblur>(config_.preprocess.deblur_params, capacity.max_width, capacity.max_height);
     for (cv::Mat& c : deblur_buf_) c.create(capacity.max_height, capacity.max_width, CV_8UC1);
   }
-  image_points_.reserve(n);
+  image_points_.reserve(n_image);
   scratch_points_.reserve(static_cast<std::size_t>(capacity.max_keypoints));
-  image_storage_.create(static_cast<int>(n), 32, CV_8UC1);
+  image_storage_.create(static_cast<int>(n_image), 32, CV_8UC1);
   template_storage_.create(static_cast<int>(n), 32, CV_8UC1);
   matches_.reserve(n);
   scratch_matches_.reserve(n);
@@ -188,9 +189,50 @@ core::Status PlanarTargetLocator::configure_template(const cv::Mat& template_ima
   if (config_.preprocess.deblur == Deblur::wiener) {
     return core::fail(core::make_error(core::Errc::unsupported, kWhere, "Wiener deblurring is not built yet (use richardson_lucy)"));
   }
-  EDGEPOSE_TRY(prepare(template_image, false));
-  EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, template_image.cols, template_image.rows), template_points_,
-                               template_storage_, template_descriptors_, template_ranges_));
+  // A template pyramid (configure time, allocations allowed): features found on the template
+  // shrunk by 2, 4, ... describe it as it looks from farther away, where the full-size
+  // template's features fall below the image detector's smallest scale.
+  std::vector<cv::KeyPoint> all_points;
+  std::vector<int> all_rows;
+  cv::Mat all_descriptors;
+  try {
+    cv::Mat level_image = template_image;
+    for (int level = 0; level < std::max(1, config_.template_levels); ++level) {
+      if (level > 0) {
+        cv::Mat smaller;
+        cv::resize(level_image, smaller, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+        level_image = smaller;
+        if (std::min(level_image.cols, level_image.rows) < kMinTemplateLevelPx) break;
+      }
+      const float to_template = static_cast<float>(template_image.cols) / static_cast<float>(level_image.cols);
+      EDGEPOSE_TRY(prepare(level_image, false));
+      EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, level_image.cols, level_image.rows), image_points_, image_storage_,
+                                   image_descriptors_, image_ranges_));
+      for (std::size_t i = 0; i < image_points_.size(); ++i) {
+        cv::KeyPoint kp = image_points_[i];
+        kp.pt *= to_template;
+        kp.size *= to_template;
+        all_points.push_back(kp);
+      }
+      all_descriptors.push_back(image_descriptors_);
+    }
+  } catch (const cv::Exception& e) {
+    return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "OpenCV: %s", e.msg.c_str()));
+  }
+  // Group by channel: matching runs channel by channel over contiguous rows.
+  template_points_.clear();
+  int total = 0;
+  for (int c = 0; c < kMaxChannels; ++c) {
+    const int begin = total;
+    for (std::size_t i = 0; i < all_points.size() && total < template_storage_.rows; ++i) {
+      if (all_points[i].class_id != c) continue;
+      template_points_.push_back(all_points[i]);
+      all_descriptors.row(static_cast<int>(i)).copyTo(template_storage_.row(total));
+      ++total;
+    }
+    template_ranges_[static_cast<std::size_t>(c)] = cv::Range(begin, total);
+  }
+  template_descriptors_ = template_storage_.rowRange(0, total);
   if (static_cast<int>(template_points_.size()) < config_.min_template_keypoints) {
     return core::fail(core::make_error(core::Errc::invalid_argument, kWhere,
                                        "template has %zu usable features, need >= %d (use a more textured template)",

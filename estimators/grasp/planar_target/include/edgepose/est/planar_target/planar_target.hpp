@@ -58,6 +58,7 @@ class PlanarTargetLocator {
     float refine_radius_px = 8.0f;         ///< first pass window; halves each pass, >= 3 px
     double refine_inlier_px = 2.0;         ///< residual kept for the least-squares refit
     int min_template_keypoints = 50;       ///< fewer: configure_template() fails
+    int template_levels = 4;               ///< template pyramid: full, 1/2, 1/4, 1/8 size (>= 64 px)
     int min_inliers = 20;                  ///< fewer: no_target
     double min_inlier_ratio = 0.2;         ///< inliers / initial matches below this: no_target
     double max_reproj_px = 3.0;            ///< pose RMS reprojection above this: no_target
@@ -127,6 +128,7 @@ class PlanarTargetLocator {
 
  private:
   static constexpr int kMaxChannels = 2;
+  static constexpr int kMinTemplateLevelPx = 64;  ///< smaller template levels are not used
   static constexpr float kChromaGain = 60.0f;   ///< C_lambda -> 8 bit: 128 + gain x C_lambda
   static constexpr float kChromaFloor = 8.0f;   ///< added to E so dark pixels do not blow up C_lambda
   core::Status prepare(const cv::Mat& image, bool rgb) noexcept;

@@ -1,0 +1,236 @@
+// SPDX-License-Identifier: Apache-2.0
+// Rendered benchmark: graf1 as a 0.4 x 0.32 m target at known poses (0.5-4 m, tilt 0-60 deg,
+// random roll and offset), through a 900 px pinhole at 1280 x 720, under five conditions (sharp,
+// Gaussian blur 2.5 px, noise sigma 8, illumination change, 30 % occlusion). Success rate and
+// median errors for plain OpenCV and for ours, side by side. The poses are set here (the truth).
+// Label bench: it prints a table; the assertions only guard the harness.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <functional>
+
+#include <Eigen/Geometry>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "edgepose/est/planar_target/planar_target.hpp"
+#include "planar_target_samples.hpp"
+
+namespace pt = edgepose::est::planar_target;
+
+namespace {
+
+constexpr double kW = 0.40, kH = 0.32;
+const cv::Matx33d kK(900, 0, 640, 0, 900, 360, 0, 0, 1);
+
+struct Truth {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+};
+
+struct Outcome {
+  bool found = false;
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+};
+
+enum class Condition { sharp, blur, noise, light, occlusion };
+const char* name(Condition c) {
+  switch (c) {
+    case Condition::sharp: return "sharp";
+    case Condition::blur: return "blur 2.5px";
+    case Condition::noise: return "noise s=8";
+    case Condition::light: return "light x0.5+ramp";
+    case Condition::occlusion: return "occl 30%";
+  }
+  return "";
+}
+
+cv::Mat render(const cv::Mat& tmpl, const Truth& truth, Condition cond, cv::RNG& rng) {
+  const Eigen::Matrix4d& T = truth.T;
+  const cv::Matx33d S(kW / tmpl.cols, 0, -0.5 * kW, 0, kH / tmpl.rows, -0.5 * kH, 0, 0, 1);
+  const cv::Matx33d Rt(T(0, 0), T(0, 1), T(0, 3), T(1, 0), T(1, 1), T(1, 3), T(2, 0), T(2, 1), T(2, 3));
+  cv::Mat target = tmpl.clone();
+  if (cond == Condition::occlusion) {  // a flat grey card over 30 % of the target's area
+    const int w = static_cast<int>(tmpl.cols * 0.55), h = static_cast<int>(tmpl.rows * 0.55);
+    const cv::Rect card(rng.uniform(0, tmpl.cols - w), rng.uniform(0, tmpl.rows - h), w, h);
+    target(card).setTo(cv::Scalar(rng.uniform(40, 200)));
+  }
+  cv::Mat img(720, 1280, CV_8UC1);
+  rng.fill(img, cv::RNG::UNIFORM, 90, 150);
+  cv::GaussianBlur(img, img, cv::Size(0, 0), 6.0);  // a soft, unstructured background
+  cv::warpPerspective(target, img, kK * Rt * S, img.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+  cv::Mat f;
+  img.convertTo(f, CV_32F);
+  if (cond == Condition::blur) cv::GaussianBlur(f, f, cv::Size(0, 0), 2.5);
+  if (cond == Condition::light) {  // half the light, plus a left-to-right ramp of +60 grey levels
+    for (int y = 0; y < f.rows; ++y) {
+      float* row = f.ptr<float>(y);
+      for (int x = 0; x < f.cols; ++x) row[x] = 0.5f * row[x] + 60.0f * static_cast<float>(x) / static_cast<float>(f.cols);
+    }
+  }
+  cv::Mat n(f.size(), CV_32F);
+  rng.fill(n, cv::RNG::NORMAL, 0, cond == Condition::noise ? 8.0 : 2.0);
+  f += n;
+  cv::Mat out;
+  f.convertTo(out, CV_8U);
+  return out;
+}
+
+// Plain OpenCV: ORB 1000, cross-checked BF Hamming, RANSAC 3 px, IPPE on the inliers.
+struct PlainOpenCv {
+  cv::Ptr<cv::ORB> orb = cv::ORB::create(1000);
+  std::vector<cv::KeyPoint> kt;
+  cv::Mat dt;
+  cv::Size size;
+  explicit PlainOpenCv(const cv::Mat& tmpl) : size(tmpl.size()) { orb->detectAndCompute(tmpl, cv::noArray(), kt, dt); }
+  Outcome operator()(const cv::Mat& img) {
+    Outcome o;
+    std::vector<cv::KeyPoint> ki;
+    cv::Mat di;
+    orb->detectAndCompute(img, cv::noArray(), ki, di);
+    if (di.empty()) return o;
+    std::vector<cv::DMatch> m;
+    cv::BFMatcher(cv::NORM_HAMMING, true).match(dt, di, m);
+    std::vector<cv::Point2f> p1, p2;
+    for (const auto& x : m) {
+      p1.push_back(kt[static_cast<std::size_t>(x.queryIdx)].pt);
+      p2.push_back(ki[static_cast<std::size_t>(x.trainIdx)].pt);
+    }
+    if (p1.size() < 4) return o;
+    std::vector<unsigned char> mask;
+    if (cv::findHomography(p1, p2, cv::RANSAC, 3.0, mask).empty()) return o;
+    std::vector<cv::Point3f> obj;
+    std::vector<cv::Point2f> q;
+    for (std::size_t k = 0; k < p1.size(); ++k) {
+      if (!mask[k]) continue;
+      obj.emplace_back(static_cast<float>((p1[k].x - 0.5 * size.width) * kW / size.width),
+                       static_cast<float>((p1[k].y - 0.5 * size.height) * kH / size.height), 0.0f);
+      q.push_back(p2[k]);
+    }
+    if (obj.size() < 10) return o;
+    cv::Mat rv, tv;
+    if (!cv::solvePnP(obj, q, kK, cv::noArray(), rv, tv, false, cv::SOLVEPNP_IPPE)) return o;
+    cv::Matx33d R;
+    cv::Rodrigues(rv, R);
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) o.T(r, c) = R(r, c);
+      o.T(r, 3) = tv.at<double>(r);
+    }
+    o.found = true;
+    return o;
+  }
+};
+
+struct Tally {
+  int n = 0, correct = 0, precise = 0, wrong = 0;
+  std::vector<double> t_pct, r_deg;
+  void add(const Truth& truth, const Outcome& o) {
+    ++n;
+    if (!o.found) return;
+    const double range = truth.T.topRightCorner<3, 1>().norm();
+    const double t = 100.0 * (o.T.topRightCorner<3, 1>() - truth.T.topRightCorner<3, 1>()).norm() / range;
+    const double r = Eigen::AngleAxisd(Eigen::Matrix3d(o.T.topLeftCorner<3, 3>().transpose() * truth.T.topLeftCorner<3, 3>()))
+                         .angle() * 180.0 / M_PI;
+    if (t > 5.0 || r > 5.0) {
+      ++wrong;  // a pose, but a wrong one: worse than none
+      return;
+    }
+    ++correct;
+    if (t <= 1.0 && r <= 1.0) ++precise;
+    t_pct.push_back(t);
+    r_deg.push_back(r);
+  }
+  static double median(std::vector<double> v) {
+    if (v.empty()) return NAN;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  }
+};
+
+}  // namespace
+
+TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
+  const std::string dir = edgepose::test::opencv_samples_dir();
+  if (dir.empty()) GTEST_SKIP() << "*** OpenCV samples unavailable ***";
+  cv::setNumThreads(1);
+  const cv::Mat tmpl = cv::imread(dir + "/graf1.png", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(tmpl.empty());
+  pt::CameraIntrinsics cam;
+  cam.K = kK;
+  cam.width = 1280;
+  cam.height = 720;
+
+  // Poses: 5 ranges x 4 tilts x 2 draws of tilt axis, roll and lateral offset (kept in view).
+  std::vector<Truth> poses;
+  cv::RNG prng(2024);
+  for (double d : {0.5, 1.0, 2.0, 3.0, 4.0}) {
+    for (double tilt : {0.0, 30.0, 45.0, 60.0}) {
+      for (int k = 0; k < 2; ++k) {
+        const double ax = prng.uniform(0.0, 2.0 * M_PI);
+        const Eigen::Vector3d axis(std::cos(ax), std::sin(ax), 0.0);
+        Truth t;
+        t.T.topLeftCorner<3, 3>() = (Eigen::AngleAxisd(prng.uniform(-M_PI, M_PI), Eigen::Vector3d::UnitZ()) *
+                                     Eigen::AngleAxisd(tilt * M_PI / 180.0, axis)).toRotationMatrix();
+        t.T.topRightCorner<3, 1>() = Eigen::Vector3d(prng.uniform(-0.15, 0.15) * d, prng.uniform(-0.08, 0.08) * d, d);
+        poses.push_back(t);
+      }
+    }
+  }
+
+  struct Method {
+    const char* label;
+    std::function<Outcome(const cv::Mat&)> run;
+  };
+  PlainOpenCv plain(tmpl);
+  auto ours = [&](pt::Detector det, pt::Deblur deblur) {
+    pt::PlanarTargetLocator::Config c;
+    c.detector = det;
+    c.tracking = false;  // every view is an independent first sighting
+    c.preprocess.deblur = deblur;
+    auto loc = std::make_shared<pt::PlanarTargetLocator>(c, pt::PlanarTargetLocator::Capacity{});
+    EXPECT_TRUE(loc->configure_template(tmpl).has_value());
+    EXPECT_TRUE(loc->configure_target(kW, kH, cam).has_value());
+    return [loc](const cv::Mat& img) {
+      Outcome o;
+      auto r = loc->locate(img);
+      if (r && r->found) {
+        o.found = true;
+        o.T = r->T_cam_target;
+      }
+      return o;
+    };
+  };
+  std::vector<Method> methods = {
+      {"plain OpenCV ORB+RANSAC", [&](const cv::Mat& img) { return plain(img); }},
+      {"ours orb", ours(pt::Detector::orb, pt::Deblur::off)},
+      {"ours fast-hessian", ours(pt::Detector::fast_hessian, pt::Deblur::off)},
+      {"ours fast-hessian + deblur", ours(pt::Detector::fast_hessian, pt::Deblur::richardson_lucy)},
+  };
+  std::printf("%zu poses per condition (0.5-4 m, tilt 0-60 deg); correct: t <= 5 %% and R <= 5 deg;"
+              " precise: <= 1 %% and <= 1 deg; wrong: a pose outside 5 %% / 5 deg\n", poses.size());
+  std::printf("%-16s %-28s %8s %8s %6s %9s %9s\n", "condition", "method", "correct", "precise", "wrong", "med t %", "med R deg");
+  for (Condition cond : {Condition::sharp, Condition::blur, Condition::noise, Condition::light, Condition::occlusion}) {
+    std::vector<Tally> tallies(methods.size());
+    cv::RNG rng(7);
+    std::string by_pose;
+    for (const Truth& truth : poses) {
+      const cv::Mat img = render(tmpl, truth, cond, rng);
+      for (std::size_t m = 0; m < methods.size(); ++m) {
+        const int before = tallies[m].correct, wrong_before = tallies[m].wrong;
+        tallies[m].add(truth, methods[m].run(img));
+        if (m == 2) by_pose += tallies[m].correct > before ? '+' : tallies[m].wrong > wrong_before ? 'X' : '.';
+      }
+    }
+    if (std::getenv("EDGEPOSE_BENCH_VERBOSE")) std::printf("fast-hessian per pose (range-major, 8 per range): %s\n", by_pose.c_str());
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      const Tally& t = tallies[m];
+      std::printf("%-16s %-28s %7.0f%% %7.0f%% %6d %9.2f %9.2f\n", name(cond), methods[m].label, 100.0 * t.correct / t.n,
+                  100.0 * t.precise / t.n, t.wrong, Tally::median(t.t_pct), Tally::median(t.r_deg));
+    }
+    EXPECT_EQ(tallies[0].n, static_cast<int>(poses.size()));
+  }
+}
