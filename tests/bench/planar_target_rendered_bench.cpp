@@ -35,6 +35,9 @@ struct Truth {
 struct Outcome {
   bool found = false;
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  int inliers = 0;
+  bool ambiguous = false;  ///< status degenerate: the tilt is flagged as ambiguous
+  double ambiguity = 0.0, sigma_r_deg = 0.0, reproj = 0.0;
 };
 
 enum class Condition { sharp, blur, noise, light, occlusion };
@@ -126,7 +129,7 @@ struct PlainOpenCv {
 };
 
 struct Tally {
-  int n = 0, correct = 0, precise = 0, wrong = 0;
+  int n = 0, correct = 0, precise = 0, wrong = 0, flagged = 0;
   std::vector<double> t_pct, r_deg;
   void add(const Truth& truth, const Outcome& o) {
     ++n;
@@ -135,11 +138,20 @@ struct Tally {
     const double t = 100.0 * (o.T.topRightCorner<3, 1>() - truth.T.topRightCorner<3, 1>()).norm() / range;
     const double r = Eigen::AngleAxisd(Eigen::Matrix3d(o.T.topLeftCorner<3, 3>().transpose() * truth.T.topLeftCorner<3, 3>()))
                          .angle() * 180.0 / M_PI;
+    if (o.ambiguous) ++flagged;
+    if ((t > 5.0 || r > 5.0) && o.ambiguous) return;  // reported as ambiguous: not acted on
     if (t > 5.0 || r > 5.0) {
+      if (std::getenv("EDGEPOSE_BENCH_VERBOSE")) {
+        std::printf("  wrong: range %.1f m, t err %.1f %%, R err %.1f deg, %d inliers, ambiguity %.2f, sigma_R %.2f deg, reproj %.2f\n",
+                    range, t, r, o.inliers, o.ambiguity, o.sigma_r_deg, o.reproj);
+      }
       ++wrong;  // a pose, but a wrong one: worse than none
       return;
     }
     ++correct;
+    if (std::getenv("EDGEPOSE_BENCH_VERBOSE") && o.inliers > 0) {
+      std::printf("  right: range %.1f m, R err %.1f deg, ambiguity %.2f, sigma_R %.2f deg\n", range, r, o.ambiguity, o.sigma_r_deg);
+    }
     if (t <= 1.0 && r <= 1.0) ++precise;
     t_pct.push_back(t);
     r_deg.push_back(r);
@@ -200,6 +212,11 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
       if (r && r->found) {
         o.found = true;
         o.T = r->T_cam_target;
+        o.inliers = r->homography.inliers;
+        o.ambiguous = r->status == edgepose::core::PoseStatus::degenerate;
+        o.ambiguity = r->ambiguity_ratio;
+        o.sigma_r_deg = std::sqrt(r->covariance.bottomRightCorner<3, 3>().trace()) * 180.0 / M_PI;
+        o.reproj = r->reproj_px;
       }
       return o;
     };
@@ -211,8 +228,9 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
       {"ours fast-hessian + deblur", ours(pt::Detector::fast_hessian, pt::Deblur::richardson_lucy)},
   };
   std::printf("%zu poses per condition (0.5-4 m, tilt 0-60 deg); correct: t <= 5 %% and R <= 5 deg;"
-              " precise: <= 1 %% and <= 1 deg; wrong: a pose outside 5 %% / 5 deg\n", poses.size());
-  std::printf("%-16s %-28s %8s %8s %6s %9s %9s\n", "condition", "method", "correct", "precise", "wrong", "med t %", "med R deg");
+              " precise: <= 1 %% and <= 1 deg; wrong: status ok but outside 5 %% / 5 deg; ambig: status degenerate (tilt ambiguous)\n", poses.size());
+  std::printf("%-16s %-28s %8s %8s %6s %6s %9s %9s\n", "condition", "method", "correct", "precise", "wrong", "ambig", "med t %",
+              "med R deg");
   for (Condition cond : {Condition::sharp, Condition::blur, Condition::noise, Condition::light, Condition::occlusion}) {
     std::vector<Tally> tallies(methods.size());
     cv::RNG rng(7);
@@ -228,8 +246,8 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
     if (std::getenv("EDGEPOSE_BENCH_VERBOSE")) std::printf("fast-hessian per pose (range-major, 8 per range): %s\n", by_pose.c_str());
     for (std::size_t m = 0; m < methods.size(); ++m) {
       const Tally& t = tallies[m];
-      std::printf("%-16s %-28s %7.0f%% %7.0f%% %6d %9.2f %9.2f\n", name(cond), methods[m].label, 100.0 * t.correct / t.n,
-                  100.0 * t.precise / t.n, t.wrong, Tally::median(t.t_pct), Tally::median(t.r_deg));
+      std::printf("%-16s %-28s %7.0f%% %7.0f%% %6d %6d %9.2f %9.2f\n", name(cond), methods[m].label, 100.0 * t.correct / t.n,
+                  100.0 * t.precise / t.n, t.wrong, t.flagged, Tally::median(t.t_pct), Tally::median(t.r_deg));
     }
     EXPECT_EQ(tallies[0].n, static_cast<int>(poses.size()));
   }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -216,4 +217,54 @@ TEST_F(PlanarTargetPose, BadInputIsAnError) {
   EXPECT_EQ(locator.locate(cv::Mat(kHeight, kWidth, CV_32FC1, cv::Scalar(0))).error().code,
             edgepose::core::Errc::invalid_argument);
   EXPECT_EQ(locator.configure_target(0.0, 1.0, camera()).error().code, edgepose::core::Errc::invalid_argument);
+}
+
+// Far and small (0.4 x 0.32 m at 2.5-3.5 m, ~100-150 px wide): the planar tilt ambiguity shows up.
+// Whatever is found must be either right (status ok: R <= 5 deg, t <= 5 %) or flagged
+// (status degenerate, rx and ry marked): never a confident mirrored tilt.
+TEST_F(PlanarTargetPose, FarSmallTargetIsRightOrFlaggedAmbiguous) {
+  pt::PlanarTargetLocator::Config config;
+  config.tracking = false;
+  pt::PlanarTargetLocator locator(config, {});
+  ASSERT_TRUE(locator.configure_template(tmpl_).has_value());
+  const double w = 0.40, h = 0.32;
+  ASSERT_TRUE(locator.configure_target(w, h, camera()).has_value());
+  int found = 0, flagged = 0;
+  std::uint64_t seed = 40;
+  for (double d : {2.5, 3.0, 3.5}) {
+    for (double tilt : {5.0, 15.0, 30.0}) {
+      const Eigen::Matrix4d T = pose(d, tilt, {1, 0.4, 0}, 20.0);
+      // Render at the smaller size: S maps template px -> metres of a 0.4 m target.
+      const double sx = w / tmpl_.cols, sy = h / tmpl_.rows;
+      const cv::Matx33d S(sx, 0, -0.5 * w, 0, sy, -0.5 * h, 0, 0, 1);
+      const cv::Matx33d Rt(T(0, 0), T(0, 1), T(0, 3), T(1, 0), T(1, 1), T(1, 3), T(2, 0), T(2, 1), T(2, 3));
+      cv::Mat img(kHeight, kWidth, CV_8UC1, cv::Scalar(110));
+      cv::warpPerspective(tmpl_, img, camera().K * Rt * S, img.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+      cv::Mat noise(kHeight, kWidth, CV_16SC1);
+      cv::RNG(seed++).fill(noise, cv::RNG::NORMAL, 0, 2);
+      cv::Mat view;
+      cv::add(img, noise, view, cv::noArray(), CV_8U);
+      auto r = locator.locate(view);
+      ASSERT_TRUE(r.has_value());
+      if (!r->found) continue;
+      ++found;
+      const double dt = (r->T_cam_target.topRightCorner<3, 1>() - T.topRightCorner<3, 1>()).norm() / d;
+      const double dr = rotation_error_deg(r->T_cam_target, T);
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> rot(r->covariance.bottomRightCorner<3, 3>());
+      std::printf("far d=%.1f tilt=%2.0f: status %s, ambiguity %.2f, sigma_R max %.2f deg, t err %.2f %%, R err %.2f deg\n", d,
+                  tilt, edgepose::core::to_string(r->status).data(), r->ambiguity_ratio,
+                  std::sqrt(rot.eigenvalues().maxCoeff()) * 180.0 / M_PI, 100.0 * dt, dr);
+      EXPECT_LT(dt, 0.05);  // the position holds either way
+      if (r->status == edgepose::core::PoseStatus::degenerate) {
+        ++flagged;
+        EXPECT_EQ(r->degenerate_axes, (1u << 3) | (1u << 4));
+        EXPECT_EQ(pt::PlanarTargetLocator::to_pose(*r, {}, 0).degenerate_axes, r->degenerate_axes);
+      } else {
+        EXPECT_EQ(r->status, edgepose::core::PoseStatus::ok);
+        EXPECT_LT(dr, 5.0) << "a confident pose with a wrong tilt at " << d << " m, tilt " << tilt;
+      }
+    }
+  }
+  std::printf("far small target: %d of 9 found, %d flagged ambiguous\n", found, flagged);
+  EXPECT_GE(found, 6);
 }

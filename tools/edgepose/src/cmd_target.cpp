@@ -32,7 +32,8 @@ constexpr const char* kUsage =
     "distortion_coefficients, image_width, image_height); every image must have that size.\n"
     "--json: one line per image: {\"image\", \"found\", \"T\" (4x4 camera-from-target, m, row-major;\n"
     "target origin at the template centre, x right, y down, z into the target), \"inliers\",\n"
-    "\"reproj_px\", \"ms\"}; found false gives \"T\": null. Images are a sequence: after a find,\n"
+    "\"reproj_px\", \"ms\", \"status\"}: status ok, or degenerate when the tilt is ambiguous (a small\n"
+    "or far target: trust the position only); found false gives \"T\": null. Images are a sequence: after a find,\n"
     "the next image is searched around the last pose first (--no-tracking: every image from scratch).\n"
     "--colour invariant: detect on the Gaussian colour model's E and E_lambda/E channels (colour\n"
     "images), so regions of equal grey but different colour stay distinct; default grey.\n"
@@ -175,7 +176,7 @@ int locate(const LocateArgs& a) {
     if (!r) return usage_error(path + ": " + std::string(r.error().message()));
     if (a.json) {
       JsonLine j;
-      j.add("image", path).add("found", r->found).add_raw("T", r->found ? pose_json(r->T_cam_target) : "null")
+      j.add("image", path).add("found", r->found).add("status", core::to_string(r->status)).add_raw("T", r->found ? pose_json(r->T_cam_target) : "null")
           .add("inliers", static_cast<std::uint64_t>(r->homography.inliers))
           .add_raw("reproj_px", r->found ? std::to_string(r->reproj_px) : "null")
           .add("ms", ms).add("tracked", r->homography.tracked);

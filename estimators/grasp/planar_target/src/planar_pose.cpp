@@ -2,6 +2,7 @@
 // IPPE + LM + covariance for a planar target (OpenCV calib3d; exceptions stop here).
 #include "edgepose/est/planar_target/planar_pose.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -11,6 +12,7 @@ namespace edgepose::est::planar_target {
 
 namespace {
 constexpr const char* kWhere = "planar_pose";
+constexpr double kSamePoseRad = 1.0 * 3.14159265358979 / 180.0;  ///< refined solutions closer: one pose
 }
 
 core::Result<PlanarPoseResult> solve_planar_pose(const std::vector<cv::Point3f>& object_m,
@@ -31,39 +33,60 @@ core::Result<PlanarPoseResult> solve_planar_pose(const std::vector<cv::Point3f>&
     const int solutions = cv::solvePnPGeneric(object_m, image_px, K, camera.distortion, rvecs, tvecs, false,
                                               cv::SOLVEPNP_IPPE, cv::noArray(), cv::noArray(), errs);
     if (solutions < 1) return core::fail(core::make_error(core::Errc::corrupt_data, kWhere, "IPPE found no pose"));
-    // The planar ambiguity: keep the solution with the smaller reprojection error
-    // (solvePnPGeneric sorts them, but we choose explicitly) and in front of the camera.
-    int best = -1;
+    // The planar ambiguity: refine each IPPE solution in front of the camera with LM and keep
+    // the one with the smaller RMS reprojection error; the other's error, in the same metric,
+    // says how clearly the data chose (IPPE, Collins & Bartoli 2014, sec. 6).
+    std::vector<cv::Point2f> projected;
+    auto rms_of = [&](const cv::Mat& rv, const cv::Mat& tv) {
+      cv::projectPoints(object_m, rv, tv, K, camera.distortion, projected);
+      double sum = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const cv::Point2f d = projected[i] - image_px[i];
+        sum += static_cast<double>(d.x) * d.x + static_cast<double>(d.y) * d.y;
+      }
+      return std::sqrt(sum / static_cast<double>(n));
+    };
+    cv::Mat rvec, tvec;
     double best_err = INFINITY;
     double other_err = INFINITY;
     for (int s = 0; s < solutions; ++s) {
-      rvecs[static_cast<std::size_t>(s)].convertTo(rvecs[static_cast<std::size_t>(s)], CV_64F);
-      tvecs[static_cast<std::size_t>(s)].convertTo(tvecs[static_cast<std::size_t>(s)], CV_64F);
-      const double e = errs.at<double>(s);
-      const double z = tvecs[static_cast<std::size_t>(s)].at<double>(2);
-      if (z <= 0.0) continue;
+      cv::Mat rv, tv;
+      rvecs[static_cast<std::size_t>(s)].convertTo(rv, CV_64F);
+      tvecs[static_cast<std::size_t>(s)].convertTo(tv, CV_64F);
+      if (tv.at<double>(2) <= 0.0) continue;
+      cv::solvePnPRefineLM(object_m, image_px, K, camera.distortion, rv, tv,
+                           cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-10));
+      const double e = rms_of(rv, tv);
+      if (!rvec.empty()) {
+        // LM often pulls both starts into the same minimum: then there is no ambiguity.
+        cv::Matx33d Ra, Rb;
+        cv::Rodrigues(rv, Ra);
+        cv::Rodrigues(rvec, Rb);
+        const cv::Matx33d dR = Ra.t() * Rb;
+        const double c = std::clamp((dR(0, 0) + dR(1, 1) + dR(2, 2) - 1.0) * 0.5, -1.0, 1.0);
+        if (std::acos(c) < kSamePoseRad) {
+          if (e < best_err) {
+            best_err = e;
+            rvec = rv;
+            tvec = tv;
+          }
+          continue;
+        }
+      }
       if (e < best_err) {
         other_err = best_err;
         best_err = e;
-        best = s;
+        rvec = rv;
+        tvec = tv;
       } else if (e < other_err) {
         other_err = e;
       }
     }
-    if (best < 0) return core::fail(core::make_error(core::Errc::corrupt_data, kWhere, "no IPPE pose in front of the camera"));
-    cv::Mat rvec = rvecs[static_cast<std::size_t>(best)].clone();
-    cv::Mat tvec = tvecs[static_cast<std::size_t>(best)].clone();
-    cv::solvePnPRefineLM(object_m, image_px, K, camera.distortion, rvec, tvec,
-                         cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-10));
-    std::vector<cv::Point2f> projected;
-    cv::projectPoints(object_m, rvec, tvec, K, camera.distortion, projected);
-    double sse = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const cv::Point2f d = projected[i] - image_px[i];
-      sse += static_cast<double>(d.x) * d.x + static_cast<double>(d.y) * d.y;
-    }
-    out.reproj_px = std::sqrt(sse / static_cast<double>(n));
-    out.other_reproj_px = std::isfinite(other_err) ? other_err : INFINITY;
+    (void)errs;
+    if (rvec.empty()) return core::fail(core::make_error(core::Errc::corrupt_data, kWhere, "no IPPE pose in front of the camera"));
+    const double sse = best_err * best_err * static_cast<double>(n);
+    out.reproj_px = best_err;
+    out.other_reproj_px = other_err;
     cv::Matx33d Rcv;
     cv::Rodrigues(rvec, Rcv);
     Eigen::Matrix3d R;

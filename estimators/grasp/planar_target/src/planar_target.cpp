@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -460,6 +461,14 @@ core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate_impl(const
   out.covariance = pose->covariance;
   out.reproj_px = pose->reproj_px;
   out.ambiguity_ratio = pose->reproj_px > 0.0 ? pose->other_reproj_px / pose->reproj_px : INFINITY;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> rotation(out.covariance.bottomRightCorner<3, 3>(),
+                                                                 Eigen::EigenvaluesOnly);
+  const double sigma_r_deg = std::sqrt(std::max(0.0, rotation.eigenvalues().maxCoeff())) * 180.0 / M_PI;
+  if (out.ambiguity_ratio < config_.min_ambiguity_ratio || !(sigma_r_deg <= config_.max_rotation_sigma_deg)) {
+    // The planar ambiguity is unresolved: the position holds, the tilt may be mirrored.
+    out.status = core::PoseStatus::degenerate;
+    out.degenerate_axes = (1u << 3) | (1u << 4);
+  }
   return out;
 }
 
@@ -473,6 +482,7 @@ core::PoseMsg PlanarTargetLocator::to_pose(const Result& result, const core::Fra
   pose.t_capture_ns = meta.stamp.t_sample_ns;
   if (!result.found) return pose;  // identity, NaN covariance, quality 0: nothing to act on
   pose.T_parent_child.matrix() = result.T_cam_target;
+  pose.degenerate_axes = result.degenerate_axes;
   pose.covariance = result.covariance;
   const double by_count = std::min(1.0, result.homography.inliers / 100.0);
   const double by_fit = result.reproj_px > 1.0 ? 1.0 / result.reproj_px : 1.0;

@@ -20,7 +20,7 @@ struct PlanarPoseResult {
   /// sigma^2 = |r|^2 / (2n - 6), the residual variance.
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   double reproj_px = 0.0;        ///< RMS reprojection error after LM
-  double other_reproj_px = 0.0;  ///< RMS error of IPPE's other solution (the ambiguity margin)
+  double other_reproj_px = 0.0;  ///< RMS error of IPPE's other solution after LM (inf: none)
 };
 
 /// Object points lie on z = 0 (m), image points are pixels of the distorted image.

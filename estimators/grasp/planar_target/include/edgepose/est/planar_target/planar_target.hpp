@@ -62,6 +62,14 @@ class PlanarTargetLocator {
     int min_inliers = 20;                  ///< fewer: no_target
     double min_inlier_ratio = 0.2;         ///< inliers / initial matches below this: no_target
     double max_reproj_px = 3.0;            ///< pose RMS reprojection above this: no_target
+    /// IPPE's two refined solutions explain the points within this error ratio: the tilt is
+    /// ambiguous (a small or far target), status degenerate with rx, ry flagged. Measured on the
+    /// rendered benchmark: every pose off by > 5 deg had a ratio < 1.22; 9 % of good ones too.
+    double min_ambiguity_ratio = 1.25;
+    /// Rotation 1-sigma (largest axis of the covariance) above this: tilt not usable, status
+    /// degenerate as above. A near-frontal target of ~150 px can converge to one wrong minimum
+    /// (11 deg off, sigma 2 deg, measured) that the ambiguity test cannot see.
+    double max_rotation_sigma_deg = 1.5;
     double min_area_px2 = 400.0;           ///< smaller projected quad: no_target
     bool tracking = true;                  ///< reuse the last homography to predict and search
     float track_margin_px = 40.0f;         ///< search window grows by this around the prediction
@@ -96,7 +104,8 @@ class PlanarTargetLocator {
     /// [tx ty tz rx ry rz] (m, rad; right perturbation), as PoseMsg carries it.
     Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
     double reproj_px = 0.0;          ///< RMS over the inliers after LM
-    double ambiguity_ratio = 0.0;    ///< other IPPE solution's error / chosen one's (>> 1: clear)
+    double ambiguity_ratio = 0.0;    ///< other IPPE solution's error / chosen one's (inf: one pose)
+    std::uint8_t degenerate_axes = 0;  ///< PoseMsg's bits: 3 (rx) and 4 (ry) when ambiguous
   };
 
   PlanarTargetLocator(const Config& config, const Capacity& capacity);
