@@ -23,3 +23,4 @@ edgepose_estimator(bin_picking bin_picking
   SOURCES distributions.cpp ols.cpp stepwise_aic.cpp feature_table.cpp linear_pose_model.cpp
   DEPS Eigen3::Eigen)
 target_link_libraries(edgepose_est_bin_picking PRIVATE nlohmann_json::nlohmann_json)
+add_subdirectory(grasp/planar_target)
