@@ -142,20 +142,30 @@ void expect_peer_saw_the_estimates(const std::string& results_path, const std::s
     const nlohmann::json r = nlohmann::json::parse(line);
     ASSERT_EQ(r["status"].get<int>(), 0) << line;
     const auto latency_us = r["latency_us"].get<std::int64_t>();
-    const EstimatedPose* match = nullptr;
-    for (const EstimatedPose& e : estimates) {
-      if (e.latency_ns / 1000 == latency_us && (e.status == "ok" || e.status == "degenerate")) match = &e;
-    }
-    ASSERT_NE(match, nullptr) << "no estimate with latency " << latency_us << " us: " << line;
-    const codec::PoseFields want = codec::to_fields(match->T, map.pose);
     const auto values = r["values"].get<std::vector<double>>();
-    ASSERT_EQ(values.size(), want.count) << line;
-    for (std::size_t i = 0; i < want.count; ++i) {
-      const int decimals = i < 3 ? c.position_decimals : c.rotation_decimals;
-      const double tol = c.format == NumberFormat::float32 ? 1e-5 * std::max(1.0, std::abs(want.values[i]))
-                                                           : 0.51 * std::pow(10.0, -decimals);
-      EXPECT_NEAR(values[i], want.values[i], tol) << c.name << " value " << i << ": " << line;
+    // Latencies repeat at 1 us resolution (the placeholder estimator takes about as long each
+    // frame): the result must equal one of the estimates with its latency.
+    auto equals = [&](const EstimatedPose& e) {
+      const codec::PoseFields want = codec::to_fields(e.T, map.pose);
+      if (values.size() != want.count) return false;
+      for (std::size_t i = 0; i < want.count; ++i) {
+        const int decimals = i < 3 ? c.position_decimals : c.rotation_decimals;
+        const double tol = c.format == NumberFormat::float32 ? 1e-5 * std::max(1.0, std::abs(want.values[i]))
+                                                             : 0.51 * std::pow(10.0, -decimals);
+        if (std::abs(values[i] - want.values[i]) > tol) return false;
+      }
+      return true;
+    };
+    std::size_t candidates = 0;
+    bool matched = false;
+    for (const EstimatedPose& e : estimates) {
+      if (e.latency_ns / 1000 != latency_us || (e.status != "ok" && e.status != "degenerate")) continue;
+      ++candidates;
+      matched = matched || equals(e);
     }
+    ASSERT_GT(candidates, 0u) << "no estimate with latency " << latency_us << " us: " << line;
+    EXPECT_TRUE(matched) << c.name << ": none of the " << candidates << " estimates with latency " << latency_us
+                         << " us has these values: " << line;
     ++checked;
   }
   EXPECT_EQ(checked, expected_results);
