@@ -39,6 +39,10 @@ class Writer {
   void put(const std::array<T, N>& values) noexcept {
     for (const T v : values) put(v);
   }
+  template <typename T>
+  void operator()(const T& field) noexcept {
+    put(field);
+  }
   void finish() noexcept { p_.length = static_cast<std::uint8_t>(at_); }
 
  private:
@@ -63,6 +67,10 @@ class Reader {
   void get(std::array<T, N>& values) noexcept {
     for (T& v : values) get(v);
   }
+  template <typename T>
+  void operator()(T& field) noexcept {
+    get(field);
+  }
 
  private:
   std::span<const std::uint8_t> bytes_;
@@ -81,15 +89,21 @@ const MessageInfo* find_message(std::uint32_t id) noexcept {
 // Wire order (mavlink.io "Field Reordering"): base fields sorted by element size, largest
 // first, stable for equal sizes; then extension fields in XML order.
 
+// Heartbeat's fields in wire order: the one list that packs and unpacks it.
+template <typename M, typename Visit>
+void heartbeat_fields(M& m, Visit& visit) noexcept {
+  visit(m.custom_mode);
+  visit(m.type);
+  visit(m.autopilot);
+  visit(m.base_mode);
+  visit(m.system_status);
+  visit(m.mavlink_version);
+}
+
 Payload pack(const Heartbeat& m) noexcept {
   Payload p;
   Writer w(p);
-  w.put(m.custom_mode);
-  w.put(m.type);
-  w.put(m.autopilot);
-  w.put(m.base_mode);
-  w.put(m.system_status);
-  w.put(m.mavlink_version);
+  heartbeat_fields(m, w);
   w.finish();
   return p;
 }
@@ -97,27 +111,28 @@ Payload pack(const Heartbeat& m) noexcept {
 Heartbeat unpack_heartbeat(std::span<const std::uint8_t> payload) noexcept {
   Heartbeat m;
   Reader r(payload);
-  r.get(m.custom_mode);
-  r.get(m.type);
-  r.get(m.autopilot);
-  r.get(m.base_mode);
-  r.get(m.system_status);
-  r.get(m.mavlink_version);
+  heartbeat_fields(m, r);
   return m;
+}
+
+// VisionPositionEstimate's fields in wire order: the one list that packs and unpacks it.
+template <typename M, typename Visit>
+void vision_position_estimate_fields(M& m, Visit& visit) noexcept {
+  visit(m.usec);
+  visit(m.x);
+  visit(m.y);
+  visit(m.z);
+  visit(m.roll);
+  visit(m.pitch);
+  visit(m.yaw);
+  visit(m.covariance);     // extension
+  visit(m.reset_counter);  // extension
 }
 
 Payload pack(const VisionPositionEstimate& m) noexcept {
   Payload p;
   Writer w(p);
-  w.put(m.usec);
-  w.put(m.x);
-  w.put(m.y);
-  w.put(m.z);
-  w.put(m.roll);
-  w.put(m.pitch);
-  w.put(m.yaw);
-  w.put(m.covariance);     // extension
-  w.put(m.reset_counter);  // extension
+  vision_position_estimate_fields(m, w);
   w.finish();
   return p;
 }
@@ -125,39 +140,37 @@ Payload pack(const VisionPositionEstimate& m) noexcept {
 VisionPositionEstimate unpack_vision_position_estimate(std::span<const std::uint8_t> payload) noexcept {
   VisionPositionEstimate m;
   Reader r(payload);
-  r.get(m.usec);
-  r.get(m.x);
-  r.get(m.y);
-  r.get(m.z);
-  r.get(m.roll);
-  r.get(m.pitch);
-  r.get(m.yaw);
-  r.get(m.covariance);
-  r.get(m.reset_counter);
+  vision_position_estimate_fields(m, r);
   return m;
+}
+
+// Odometry's fields in wire order: the one list that packs and unpacks it.
+template <typename M, typename Visit>
+void odometry_fields(M& m, Visit& visit) noexcept {
+  visit(m.time_usec);
+  visit(m.x);
+  visit(m.y);
+  visit(m.z);
+  visit(m.q);
+  visit(m.vx);
+  visit(m.vy);
+  visit(m.vz);
+  visit(m.rollspeed);
+  visit(m.pitchspeed);
+  visit(m.yawspeed);
+  visit(m.pose_covariance);
+  visit(m.velocity_covariance);
+  visit(m.frame_id);
+  visit(m.child_frame_id);
+  visit(m.reset_counter);   // extension
+  visit(m.estimator_type);  // extension
+  visit(m.quality);         // extension
 }
 
 Payload pack(const Odometry& m) noexcept {
   Payload p;
   Writer w(p);
-  w.put(m.time_usec);
-  w.put(m.x);
-  w.put(m.y);
-  w.put(m.z);
-  w.put(m.q);
-  w.put(m.vx);
-  w.put(m.vy);
-  w.put(m.vz);
-  w.put(m.rollspeed);
-  w.put(m.pitchspeed);
-  w.put(m.yawspeed);
-  w.put(m.pose_covariance);
-  w.put(m.velocity_covariance);
-  w.put(m.frame_id);
-  w.put(m.child_frame_id);
-  w.put(m.reset_counter);   // extension
-  w.put(m.estimator_type);  // extension
-  w.put(m.quality);         // extension
+  odometry_fields(m, w);
   w.finish();
   return p;
 }
@@ -165,24 +178,7 @@ Payload pack(const Odometry& m) noexcept {
 Odometry unpack_odometry(std::span<const std::uint8_t> payload) noexcept {
   Odometry m;
   Reader r(payload);
-  r.get(m.time_usec);
-  r.get(m.x);
-  r.get(m.y);
-  r.get(m.z);
-  r.get(m.q);
-  r.get(m.vx);
-  r.get(m.vy);
-  r.get(m.vz);
-  r.get(m.rollspeed);
-  r.get(m.pitchspeed);
-  r.get(m.yawspeed);
-  r.get(m.pose_covariance);
-  r.get(m.velocity_covariance);
-  r.get(m.frame_id);
-  r.get(m.child_frame_id);
-  r.get(m.reset_counter);
-  r.get(m.estimator_type);
-  r.get(m.quality);
+  odometry_fields(m, r);
   return m;
 }
 
