@@ -38,15 +38,10 @@ class LineReader {
     while (i_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[i_])) != 0 || s_[i_] == '_')) ++i_;
     return s_.substr(b, i_ - b);
   }
-  bool number(double& out) {
-    skip_space();
-    const char* b = s_.data() + i_;
-    const auto r = std::from_chars(b, s_.data() + s_.size(), out);
-    if (r.ec != std::errc()) return false;
-    i_ += static_cast<std::size_t>(r.ptr - b);
-    return true;
-  }
-  bool integer(std::int64_t& out) {
+  bool number(double& out) { return parse(out); }
+  bool integer(std::int64_t& out) { return parse(out); }
+  template <typename T>
+  bool parse(T& out) {
     skip_space();
     const char* b = s_.data() + i_;
     const auto r = std::from_chars(b, s_.data() + s_.size(), out);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <concepts>
 #include <cstring>
 
 namespace edgepose::codec::mavlink {
@@ -89,9 +90,28 @@ const MessageInfo* find_message(std::uint32_t id) noexcept {
 // Wire order (mavlink.io "Field Reordering"): base fields sorted by element size, largest
 // first, stable for equal sizes; then extension fields in XML order.
 
+// Packing and unpacking walk the same field list (wire_fields, one overload per message).
+template <typename M>
+Payload pack_message(const M& m) noexcept {
+  Payload p;
+  Writer w(p);
+  wire_fields(m, w);
+  w.finish();
+  return p;
+}
+
+template <typename M>
+M unpack_message(std::span<const std::uint8_t> payload) noexcept {
+  M m;
+  Reader r(payload);
+  wire_fields(m, r);
+  return m;
+}
+
 // Heartbeat's fields in wire order: the one list that packs and unpacks it.
 template <typename M, typename Visit>
-void heartbeat_fields(M& m, Visit& visit) noexcept {
+  requires std::same_as<std::remove_const_t<M>, Heartbeat>
+void wire_fields(M& m, Visit& visit) noexcept {
   visit(m.custom_mode);
   visit(m.type);
   visit(m.autopilot);
@@ -100,24 +120,16 @@ void heartbeat_fields(M& m, Visit& visit) noexcept {
   visit(m.mavlink_version);
 }
 
-Payload pack(const Heartbeat& m) noexcept {
-  Payload p;
-  Writer w(p);
-  heartbeat_fields(m, w);
-  w.finish();
-  return p;
-}
+Payload pack(const Heartbeat& m) noexcept { return pack_message(m); }
 
 Heartbeat unpack_heartbeat(std::span<const std::uint8_t> payload) noexcept {
-  Heartbeat m;
-  Reader r(payload);
-  heartbeat_fields(m, r);
-  return m;
+  return unpack_message<Heartbeat>(payload);
 }
 
 // VisionPositionEstimate's fields in wire order: the one list that packs and unpacks it.
 template <typename M, typename Visit>
-void vision_position_estimate_fields(M& m, Visit& visit) noexcept {
+  requires std::same_as<std::remove_const_t<M>, VisionPositionEstimate>
+void wire_fields(M& m, Visit& visit) noexcept {
   visit(m.usec);
   visit(m.x);
   visit(m.y);
@@ -129,24 +141,16 @@ void vision_position_estimate_fields(M& m, Visit& visit) noexcept {
   visit(m.reset_counter);  // extension
 }
 
-Payload pack(const VisionPositionEstimate& m) noexcept {
-  Payload p;
-  Writer w(p);
-  vision_position_estimate_fields(m, w);
-  w.finish();
-  return p;
-}
+Payload pack(const VisionPositionEstimate& m) noexcept { return pack_message(m); }
 
 VisionPositionEstimate unpack_vision_position_estimate(std::span<const std::uint8_t> payload) noexcept {
-  VisionPositionEstimate m;
-  Reader r(payload);
-  vision_position_estimate_fields(m, r);
-  return m;
+  return unpack_message<VisionPositionEstimate>(payload);
 }
 
 // Odometry's fields in wire order: the one list that packs and unpacks it.
 template <typename M, typename Visit>
-void odometry_fields(M& m, Visit& visit) noexcept {
+  requires std::same_as<std::remove_const_t<M>, Odometry>
+void wire_fields(M& m, Visit& visit) noexcept {
   visit(m.time_usec);
   visit(m.x);
   visit(m.y);
@@ -167,19 +171,10 @@ void odometry_fields(M& m, Visit& visit) noexcept {
   visit(m.quality);         // extension
 }
 
-Payload pack(const Odometry& m) noexcept {
-  Payload p;
-  Writer w(p);
-  odometry_fields(m, w);
-  w.finish();
-  return p;
-}
+Payload pack(const Odometry& m) noexcept { return pack_message(m); }
 
 Odometry unpack_odometry(std::span<const std::uint8_t> payload) noexcept {
-  Odometry m;
-  Reader r(payload);
-  odometry_fields(m, r);
-  return m;
+  return unpack_message<Odometry>(payload);
 }
 
 std::optional<Message> unpack(std::uint32_t id, std::span<const std::uint8_t> payload) noexcept {
