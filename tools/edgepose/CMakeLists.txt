@@ -2,7 +2,7 @@
 # The runtime (board files, backend registry, runner) as a library the tests link, and the CLI.
 add_library(edgepose_runtime src/board_file.cpp src/backend_registry.cpp src/runner.cpp src/cli_args.cpp
             src/odometry_config.cpp src/trajectory_metrics.cpp src/scan_estimator.cpp
-            src/json_line.cpp src/modbus_cell_sink.cpp src/can_output.cpp)
+            src/json_line.cpp src/modbus_cell_sink.cpp src/can_output.cpp src/pipeline_input.cpp src/frame_estimator.cpp)
 add_library(edgepose::runtime ALIAS edgepose_runtime)
 target_include_directories(edgepose_runtime PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_replay edgepose::hal_lidar edgepose::est_scan_centroid edgepose::est_lidar_odometry edgepose::hal_codec yaml-cpp)
@@ -11,6 +11,14 @@ target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_modbus edgepose::hal
 if(EDGEPOSE_HAVE_LIBMODBUS)
   target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_libmodbus)
   target_compile_definitions(edgepose_runtime PUBLIC EDGEPOSE_HAVE_LIBMODBUS=1)
+endif()
+# Camera pipelines: the Aravis source and the planar-target image estimator when built.
+if(TARGET edgepose_hal_aravis)
+  target_link_libraries(edgepose_runtime PUBLIC edgepose::hal_aravis)  # defines EDGEPOSE_HAVE_ARAVIS
+endif()
+if(TARGET edgepose_est_planar_target AND EDGEPOSE_HAVE_OPENCV_IMGCODECS)
+  target_link_libraries(edgepose_runtime PUBLIC edgepose::est_planar_target edgepose_dep::opencv)
+  target_compile_definitions(edgepose_runtime PUBLIC EDGEPOSE_HAVE_PLANAR_TARGET=1)
 endif()
 edgepose_target_defaults(edgepose_runtime)
 

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "backend_registry.hpp"
 
+#include <algorithm>
 #include <array>
+#include <utility>
 #include <filesystem>
 
 #include "edgepose/hal/lidar/pcap_scan_source.hpp"
@@ -18,6 +20,10 @@
 #endif
 #include "edgepose/hal/lidar/udp_scan_source.hpp"
 #include "edgepose/hal/replay/file_scan_source.hpp"
+#include "edgepose/hal/replay/image_folder_frame_source.hpp"
+#if EDGEPOSE_HAVE_ARAVIS
+#include "edgepose/hal/aravis/aravis_frame_source.hpp"
+#endif
 #include "edgepose/hal/replay/pose_file_sink.hpp"
 
 namespace edgepose::tools {
@@ -38,6 +44,16 @@ constexpr bool kHaveLibmodbus = true;
 #else
 constexpr bool kHaveLibmodbus = false;
 #endif
+#if EDGEPOSE_HAVE_ARAVIS
+constexpr bool kHaveAravis = true;
+#else
+constexpr bool kHaveAravis = false;
+#endif
+#if EDGEPOSE_HAVE_PLANAR_TARGET
+constexpr bool kHavePlanarTarget = true;
+#else
+constexpr bool kHavePlanarTarget = false;
+#endif
 
 // The single list of backend names. Known-but-not-built entries let a board for real hardware
 // validate on any machine, and make `edgepose run` say what is missing instead of "unknown".
@@ -50,7 +66,7 @@ constexpr std::array<BackendInfo, 19> kBackends = {{
     {"velodyne-udp", BackendRole::scan, true, false, ""},
     {"ouster-udp", BackendRole::scan, true, false, ""},
     {"replay-pcap", BackendRole::scan, true, true, ""},
-    {"aravis", BackendRole::frame, false, false, "camera pipelines in the runner (issue 5; the Aravis HAL itself is hal/aravis)"},
+    {"aravis", BackendRole::frame, kHaveAravis, false, "Aravis 0.8 (libaravis-dev, EDGEPOSE_WITH_ARAVIS)"},
     {"libcamera", BackendRole::frame, false, false, "the camera HAL (issue 5)"},
     {"openni2", BackendRole::rgbd, false, false, "an RGB-D HAL (not scheduled)"},
     {"pose-file", BackendRole::sink, true, true, ""},
@@ -63,16 +79,50 @@ constexpr std::array<BackendInfo, 19> kBackends = {{
     {"mavlink-serial", BackendRole::sink, true, false, ""},
 }};
 
+constexpr std::array<EstimatorInfo, 4> kEstimators = {{
+    {"scan-centroid", BackendRole::scan, true, ""},
+    {"lidar-odometry", BackendRole::scan, true, ""},
+    {"planar-target", BackendRole::frame, kHavePlanarTarget,
+     "OpenCV features2d/calib3d/imgcodecs (estimators/grasp/planar_target, EDGEPOSE_WITH_OPENCV)"},
+    {"binpick-pnp", BackendRole::frame, false, "the bin-picking PnP estimator (issue 5, estimators/bin_picking)"},
+}};
+
 bool role_matches(BackendRole have, BackendRole want) {
   return have == want || (want == BackendRole::any_source && have != BackendRole::sink);
 }
 
-core::Error not_built(const BackendInfo& info) {
-  return make_error(Errc::unsupported, "runner", "backend '%.*s' is not built into this binary yet: it comes with %.*s",
-                    static_cast<int>(info.name.size()), info.name.data(), static_cast<int>(info.provider.size()),
-                    info.provider.data());
-}
+core::Error not_built(const BackendInfo& info) { return not_built_error("backend", info.name, info.provider); }
 }  // namespace
+
+core::Error not_built_error(std::string_view what, std::string_view name, std::string_view provider) {
+  return make_error(Errc::unsupported, "runner", "%.*s '%.*s' is not built into this binary yet: it comes with %.*s",
+                    static_cast<int>(what.size()), what.data(), static_cast<int>(name.size()), name.data(),
+                    static_cast<int>(provider.size()), provider.data());
+}
+
+std::string_view role_name(BackendRole role) noexcept {
+  switch (role) {
+    case BackendRole::scan: return "scans";
+    case BackendRole::frame: return "images";
+    case BackendRole::rgbd: return "RGB-D frames";
+    case BackendRole::sink: return "poses";
+    case BackendRole::any_source: break;
+  }
+  return "samples";
+}
+
+const EstimatorInfo* find_estimator(std::string_view name) noexcept {
+  for (const EstimatorInfo& e : kEstimators) {
+    if (e.name == name) return &e;
+  }
+  return nullptr;
+}
+
+std::string estimator_names() {
+  std::string out;
+  for (const EstimatorInfo& e : kEstimators) out.append(out.empty() ? "" : " ").append(e.name);
+  return out;
+}
 
 const BackendInfo* find_backend(std::string_view name) noexcept {
   for (const BackendInfo& b : kBackends) {
@@ -137,6 +187,65 @@ core::Result<std::unique_ptr<hal::ScanSource>> make_scan_source(const SourceSpec
   config.rate_hz = spec.rate_hz;
   config.loop = spec.loop;
   return std::make_unique<hal::replay::FileScanSource>(std::move(config));
+}
+
+namespace {
+#if EDGEPOSE_HAVE_ARAVIS
+core::Result<std::unique_ptr<hal::FrameSource>> make_aravis_source(const SourceSpec& spec, const Capacities& caps) {
+  namespace arv = hal::aravis;
+  const CameraSpec& cam = spec.camera;
+  arv::AravisFrameSource::Config c;
+  c.address = spec.address;
+  c.serial = spec.serial;
+  static constexpr std::array<std::pair<std::string_view, core::PixelFormat>, 6> kFormats = {{
+      {"mono8", core::PixelFormat::mono8}, {"mono16", core::PixelFormat::mono16}, {"rgb8", core::PixelFormat::rgb8},
+      {"bgr8", core::PixelFormat::bgr8}, {"bayer_rg8", core::PixelFormat::bayer_rg8}, {"bayer_gb8", core::PixelFormat::bayer_gb8},
+  }};
+  for (const auto& [name, format] : kFormats) {
+    if (name == cam.pixel_format) c.pixel_format = format;
+  }
+  c.exposure_us = cam.exposure_us;
+  c.gain = cam.gain;
+  c.roi = {cam.roi_x, cam.roi_y, cam.roi_width, cam.roi_height};
+  c.frame_rate_hz = cam.frame_rate_hz;
+  c.trigger = cam.trigger == "software"   ? arv::TriggerMode::software
+              : cam.trigger == "hardware" ? arv::TriggerMode::hardware
+                                          : arv::TriggerMode::free_run;
+  c.trigger_line = cam.trigger_line;
+  c.packet_size_bytes = cam.packet_size_bytes;
+  c.socket_buffer_bytes = cam.socket_buffer_bytes;
+  c.buffers = cam.buffers != 0 ? cam.buffers : std::max<std::size_t>(caps.buffers, 2);
+  c.control_timeout_ms = cam.control_timeout_ms;
+  c.reconnect_backoff_min_ms = cam.reconnect_backoff_min_ms;
+  c.reconnect_backoff_max_ms = cam.reconnect_backoff_max_ms;
+  return std::make_unique<arv::AravisFrameSource>(std::move(c));
+}
+#endif
+}  // namespace
+
+core::Result<std::unique_ptr<hal::FrameSource>> make_frame_source(const SourceSpec& spec, const Capacities& caps) {
+  const BackendInfo* info = find_backend(spec.backend);
+  if (info != nullptr && !info->built) return fail(not_built(*info));
+  if (info == nullptr || info->role != BackendRole::frame) {
+    return fail(make_error(Errc::invalid_config, "runner", "source '%s': backend '%s' does not produce images",
+                           spec.name.c_str(), spec.backend.c_str()));
+  }
+#if EDGEPOSE_HAVE_ARAVIS
+  if (spec.backend == "aravis") {
+    if (spec.address.empty() && spec.serial.empty()) {
+      return fail(make_error(Errc::invalid_config, "runner", "source '%s': aravis needs an address or a serial",
+                             spec.name.c_str()));
+    }
+    return make_aravis_source(spec, caps);
+  }
+#endif
+  hal::replay::ImageFolderFrameSource::Config config;
+  config.path = spec.path;
+  config.max_file_bytes = caps.max_file_bytes;
+  config.buffers = caps.buffers;
+  config.rate_hz = spec.rate_hz;
+  config.loop = spec.loop;
+  return std::make_unique<hal::replay::ImageFolderFrameSource>(std::move(config));
 }
 
 namespace {

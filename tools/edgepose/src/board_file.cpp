@@ -32,6 +32,66 @@ std::string resolve(const std::string& board_file, const std::string& path) {
   return (std::filesystem::path(board_file).parent_path() / path).lexically_normal().string();
 }
 
+// sources.<name>.camera: AravisFrameSource's settings (hal/aravis, docs/aravis.md).
+CameraSpec parse_camera(const YAML::Node& node, const std::string& where) {
+  Fields f(node, where);
+  CameraSpec c;
+  c.present = true;
+  c.pixel_format = f.one_of("pixel_format", {"mono8", "mono16", "rgb8", "bgr8", "bayer_rg8", "bayer_gb8"}, false, c.pixel_format);
+  c.exposure_us = f.number("exposure_us", 0, 1e7, 0);
+  c.gain = f.number("gain", 0, 1e6, -1);
+  if (const YAML::Node n = f.get("roi", false)) {
+    Fields r(n, f.key("roi"));
+    c.roi_x = static_cast<std::uint32_t>(r.count("x", 0, 16383, 0));
+    c.roi_y = static_cast<std::uint32_t>(r.count("y", 0, 16383, 0));
+    c.roi_width = static_cast<std::uint32_t>(r.count("width", 0, 16384, 0));
+    c.roi_height = static_cast<std::uint32_t>(r.count("height", 0, 16384, 0));
+    r.reject_unknown();
+  }
+  c.trigger = f.one_of("trigger", {"free_run", "software", "hardware"}, false, c.trigger);
+  c.trigger_line = f.string("trigger_line", false, c.trigger_line);
+  c.frame_rate_hz = f.number("frame_rate_hz", 0, 100000, 0);
+  c.packet_size_bytes = static_cast<std::uint32_t>(f.count("packet_size_bytes", 0, 65535, 0));
+  c.socket_buffer_bytes = static_cast<std::uint32_t>(f.count("socket_buffer_bytes", 0, std::size_t{1} << 30, 0));
+  c.buffers = f.count("buffers", 2, 64, 0);
+  c.control_timeout_ms = static_cast<int>(f.count("control_timeout_ms", 1, 60000, 200));
+  c.reconnect_backoff_min_ms = static_cast<int>(f.count("reconnect_backoff_min_ms", 1, 600000, 100));
+  c.reconnect_backoff_max_ms = static_cast<int>(f.count("reconnect_backoff_max_ms", 1, 600000, 2000));
+  f.reject_unknown();
+  if (c.frame_rate_hz > 0 && c.trigger != "free_run") {
+    Fields::fail_at(f.key("frame_rate_hz"), "applies to trigger free_run only, got trigger " + c.trigger);
+  }
+  if (c.reconnect_backoff_max_ms < c.reconnect_backoff_min_ms) {
+    Fields::fail_at(f.key("reconnect_backoff_max_ms"), "must be >= reconnect_backoff_min_ms (" +
+                                                          std::to_string(c.reconnect_backoff_min_ms) + ")");
+  }
+  return c;
+}
+
+// estimator.planar_target: the target's template, metric size and the camera's intrinsics.
+PlanarTargetSpec parse_planar_target(const YAML::Node& node, const std::string& where, const std::string& board_file) {
+  Fields f(node, where);
+  PlanarTargetSpec p;
+  p.template_path = resolve(board_file, f.string("template", true));
+  const YAML::Node size = f.get("target_size_m", true);
+  double wh[2] = {0, 0};
+  if (!size.IsSequence() || size.size() != 2 || !YAML::convert<double>::decode(size[0], wh[0]) ||
+      !YAML::convert<double>::decode(size[1], wh[1]) || !(wh[0] > 0 && wh[0] < 1000) || !(wh[1] > 0 && wh[1] < 1000)) {
+    Fields::fail_at(f.key("target_size_m"), "expected [width, height] in metres, each in (0, 1000), got " + shown(size));
+  }
+  p.width_m = wh[0];
+  p.height_m = wh[1];
+  p.intrinsics = resolve(board_file, f.string("intrinsics", true));
+  p.detector = f.one_of("detector", {"fast-hessian", "orb"}, false, p.detector);
+  p.colour = f.one_of("colour", {"grey", "invariant"}, false, p.colour);
+  // YAML 1.1 reads a bare `off` as a boolean; yaml-cpp keeps the scalar text, so both spellings work.
+  p.deblur = f.one_of("deblur", {"off", "rl"}, false, p.deblur);
+  p.tracking = f.boolean("tracking", true);
+  p.min_inliers = static_cast<int>(f.count("min_inliers", 4, 100000, 20));
+  f.reject_unknown();
+  return p;
+}
+
 SourceSpec parse_source(const std::string& name, const YAML::Node& node, const std::string& board_file) {
   Fields f(node, "sources." + name);
   SourceSpec s;
@@ -50,8 +110,18 @@ SourceSpec parse_source(const std::string& name, const YAML::Node& node, const s
   s.interface_name = f.string("interface", false);
   s.lidar = f.one_of("lidar", {"vlp16", "hdl32e", "os1"}, false, s.backend == "ouster-udp" ? "os1" : "vlp16");
   s.meta = resolve(board_file, f.string("meta", false));
+  if (const YAML::Node n = f.get("camera", false)) {
+    const BackendInfo* info = find_backend(s.backend);
+    if (info->role != BackendRole::frame || info->needs_path) {
+      Fields::fail_at(f.key("camera"), "camera settings apply to camera backends (aravis, libcamera), not " + s.backend);
+    }
+    s.camera = parse_camera(n, f.key("camera"));
+  }
   f.reject_unknown();
   if (s.lidar == "os1" && s.meta.empty()) Fields::fail_at(f.key("meta"), "missing (an os1 needs its metadata JSON)");
+  if (s.backend == "aravis" && s.address.empty() && s.serial.empty()) {
+    Fields::fail_at(f.key("address"), "missing (aravis needs the camera's address or serial)");
+  }
   if (find_backend(s.backend)->needs_path && s.path.empty()) {
     Fields::fail_at(f.key("path"), "missing (backend " + s.backend + " replays files)");
   }
@@ -183,14 +253,35 @@ Board parse_board(const YAML::Node& root, const std::string& file) {
 
   {
     Fields f(top.get("estimator", true), "estimator");
-    b.estimator.kind = f.one_of("kind", {"scan-centroid", "lidar-odometry"}, true);
+    b.estimator.kind = f.string("kind", true);
+    const EstimatorInfo* kind = find_estimator(b.estimator.kind);
+    if (kind == nullptr) {
+      Fields::fail_at("estimator.kind", "unknown estimator '" + b.estimator.kind + "' (known: " + estimator_names() + ")");
+    }
     b.estimator.input = f.string("input", true);
     b.estimator.min_points = f.count("min_points", 1, 1u << 24, b.estimator.min_points);
     b.estimator.config = resolve(file, f.string("config", false));
+    const YAML::Node planar = f.get("planar_target", false);
+    if (b.estimator.kind == "planar-target") {
+      if (!planar) Fields::fail_at("estimator.planar_target", "missing (planar-target needs template, target_size_m, intrinsics)");
+      b.estimator.planar_target = parse_planar_target(planar, "estimator.planar_target", file);
+    } else if (planar) {
+      Fields::fail_at("estimator.planar_target", "applies to kind planar-target only, got kind " + b.estimator.kind);
+    }
     f.reject_unknown();
-    bool found = false;
-    for (const auto& s : b.sources) found = found || s.name == b.estimator.input;
-    if (!found) Fields::fail_at("estimator.input", "no source named '" + b.estimator.input + "'");
+    const SourceSpec* input = nullptr;
+    for (const auto& s : b.sources) input = s.name == b.estimator.input ? &s : input;
+    if (input == nullptr) Fields::fail_at("estimator.input", "no source named '" + b.estimator.input + "'");
+    const BackendRole gives = find_backend(input->backend)->role;
+    if (gives != kind->input) {
+      Fields::fail_at("estimator.input", b.estimator.kind + " reads " + std::string(role_name(kind->input)) + ", got source '" +
+                                             input->name + "' (" + input->backend + ") which gives " + std::string(role_name(gives)));
+    }
+    if (b.estimator.kind == "planar-target" && input->camera.present && input->camera.pixel_format != "mono8" &&
+        input->camera.pixel_format != "rgb8" && input->camera.pixel_format != "bgr8") {
+      Fields::fail_at("sources." + input->name + ".camera.pixel_format",
+                      "planar-target reads mono8, rgb8 or bgr8, got " + input->camera.pixel_format);
+    }
   }
 
   const YAML::Node outputs = top.get("outputs", true);

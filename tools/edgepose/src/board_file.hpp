@@ -3,6 +3,7 @@
 /// capacities, the pipeline and its outputs), loaded from YAML and validated field by field.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -25,6 +26,25 @@ struct Capacities {
   std::size_t max_map_voxels = 200000;     ///< lidar odometry's local map
 };
 
+/// Camera settings (`sources.<name>.camera`, backend aravis): what AravisFrameSource::Config
+/// takes. Zero / negative values keep the camera's own setting.
+struct CameraSpec {
+  bool present = false;      ///< the board has a camera: mapping for this source
+  std::string pixel_format = "mono8";  ///< mono8 | mono16 | rgb8 | bgr8 | bayer_rg8 | bayer_gb8
+  double exposure_us = 0;
+  double gain = -1;          ///< in the camera's unit (dB for SFNC Gain, counts for Basler GainRaw)
+  std::uint32_t roi_x = 0, roi_y = 0, roi_width = 0, roi_height = 0;  ///< width/height 0: to the sensor edge
+  std::string trigger = "free_run";    ///< free_run | software (the runner triggers each frame) | hardware
+  std::string trigger_line = "Line1";  ///< hardware trigger input
+  double frame_rate_hz = 0;            ///< free_run only
+  std::uint32_t packet_size_bytes = 0;
+  std::uint32_t socket_buffer_bytes = 0;
+  std::size_t buffers = 0;             ///< pool slots (2..64); 0: capacities.buffers
+  int control_timeout_ms = 200;        ///< liveness probe deadline
+  int reconnect_backoff_min_ms = 100;
+  int reconnect_backoff_max_ms = 2000;
+};
+
 /// One data source: a backend name and its device or file settings.
 struct SourceSpec {
   std::string name;     ///< key in `sources:`
@@ -38,13 +58,28 @@ struct SourceSpec {
   std::string interface_name;
   std::string lidar;  ///< lidar sources: vlp16 | hdl32e | os1
   std::string meta;   ///< Ouster: sensor metadata JSON, resolved against the board file
+  CameraSpec camera;  ///< aravis
+};
+
+/// `estimator.planar_target` (estimators/grasp/planar_target): the target and the camera.
+struct PlanarTargetSpec {
+  std::string template_path;  ///< 8-bit grey or colour image, resolved against the board file
+  double width_m = 0;         ///< the template's full extent on the real target
+  double height_m = 0;
+  std::string intrinsics;     ///< K.yaml (OpenCV FileStorage), resolved against the board file
+  std::string detector = "fast-hessian";  ///< fast-hessian | orb
+  std::string colour = "grey";            ///< grey | invariant
+  std::string deblur = "off";             ///< off | rl
+  bool tracking = true;
+  int min_inliers = 20;
 };
 
 struct EstimatorSpec {
-  std::string kind;    ///< "scan-centroid" (placeholder) or "lidar-odometry"
+  std::string kind;    ///< scan: "scan-centroid", "lidar-odometry"; image: "planar-target", "binpick-pnp"
   std::string input;   ///< a source name
   std::size_t min_points = 10;  ///< scan-centroid: fewer points is no_target
   std::string config;  ///< lidar-odometry: settings YAML, resolved against the board file
+  PlanarTargetSpec planar_target;  ///< planar-target
 };
 
 /// CAN outputs (docs/can.md): node id, the angle convention of the angles frame, heartbeat.

@@ -30,10 +30,12 @@ int cmd_run(int argc, char** argv) {
   const CliArgs args(argc, argv, 2, {"--json", "--help", "--quiet"}, {"--board", "--max-frames"});
   if (args.flag("--help")) {
     std::puts("usage: edgepose run --board BOARD.yaml [--max-frames N] [--quiet] [--json]\n\n"
-              "Builds the board's pipeline (source -> estimator -> outputs), prints a status line every\n"
-              "runner.status_period_ms on stderr, and stops cleanly at the end of the data, after N frames,\n"
-              "or on SIGINT/SIGTERM, publishing a final 'lost' status. --json prints a summary object on\n"
-              "stdout's last line. Exit 0 on a clean stop, 1 if a component faulted, 2 on a bad board.");
+              "Builds the board's pipeline (a scan source -> a scan estimator, or a camera / image folder ->\n"
+              "an image estimator; then the outputs), prints a status line every runner.status_period_ms on\n"
+              "stderr, and stops cleanly at the end of the data, after N frames, or on SIGINT/SIGTERM,\n"
+              "publishing a final 'lost' status. A silent or vanished source publishes 'lost' (cameras\n"
+              "reconnect by themselves). --json prints a summary object on stdout's last line.\n"
+              "Exit 0 on a clean stop, 1 if a component faulted, 2 on a bad board.");
     return kExitOk;
   }
   if (!args.error().empty() || !args.option("--board") || !args.positionals().empty()) {
@@ -69,7 +71,8 @@ int cmd_run(int argc, char** argv) {
     JsonLine j;
     j.add("board", board->name).add("frames", summary->frames).add("published", summary->published)
         .add("usable", summary->usable).add("sink_failures", summary->sink_failures).add("timeouts", summary->timeouts)
-        .add("corrupt", summary->corrupt).add("watchdog_trips", summary->watchdog_trips).add("elapsed_s", summary->elapsed_s).add("end", summary->end_reason);
+        .add("corrupt", summary->corrupt).add("watchdog_trips", summary->watchdog_trips)
+        .add("estimator_errors", summary->estimator_errors).add("elapsed_s", summary->elapsed_s).add("end", summary->end_reason);
     std::puts(j.str().c_str());
   } else if (!args.flag("--quiet")) {
     std::fprintf(stderr, "edgepose run: stopped (%s) after %llu frames\n", summary->end_reason,

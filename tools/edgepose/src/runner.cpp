@@ -15,13 +15,6 @@ using core::fail;
 using core::make_error;
 
 namespace {
-const SourceSpec& input_of(const Board& board) {
-  for (const SourceSpec& s : board.sources) {
-    if (s.name == board.estimator.input) return s;
-  }
-  return board.sources.front();  // load_board guarantees the input exists
-}
-
 core::Error named(const char* what, const std::string& name, const core::Error& e) {
   return make_error(e.code, "runner", "%s '%s': %s", what, name.c_str(), e.message().data());
 }
@@ -31,15 +24,15 @@ Runner::Runner(const Board& board)
     : board_(board), watchdog_(std::int64_t{board.runner.watchdog_ms} * core::kNsPerMs) {}
 
 core::Result<std::unique_ptr<Runner>> Runner::build(const Board& board) {
+  auto input = make_pipeline_input(board);
+  if (!input) return fail(input.error());
+  return build(board, std::move(*input));
+}
+
+core::Result<std::unique_ptr<Runner>> Runner::build(const Board& board, std::unique_ptr<PipelineInput> input) {
   std::unique_ptr<Runner> runner(new Runner(board));
-  const SourceSpec& input = input_of(board);
-  auto source = make_scan_source(input, board.capacities);
-  if (!source) return fail(named("source", input.name, source.error()));
-  runner->source_ = std::move(*source);
-  auto estimator = make_scan_estimator(board);
-  if (!estimator) return fail(named("estimator", board.estimator.kind, estimator.error()));
-  runner->estimator_ = std::move(*estimator);
-  if (auto ok = runner->source_->configure(); !ok) return fail(named("source", input.name, ok.error()));
+  runner->input_ = std::move(input);
+  if (auto ok = runner->input_->configure(); !ok) return fail(named("source", board.estimator.input, ok.error()));
   for (const OutputSpec& out : board.outputs) {
     auto sink = make_pose_sink(out, runner->clock_);
     if (!sink) return fail(named("output", out.kind, sink.error()));
@@ -89,7 +82,7 @@ void Runner::serve(const std::atomic<bool>& done) noexcept {
 
 core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t max_frames, std::FILE* status) {
   if (max_frames == 0) max_frames = board_.runner.max_frames;
-  EDGEPOSE_TRY(source_->start());
+  EDGEPOSE_TRY(input_->source().start());
   for (auto& sink : sinks_) EDGEPOSE_TRY(sink->start());
 
   RunSummary summary;
@@ -110,10 +103,15 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
                  tty ? "\r" : "", board_.name.c_str(), static_cast<unsigned long long>(summary.frames),
                  s > 0 ? static_cast<double>(summary.frames) / s : 0.0, core::to_string(last_status).data(),
                  static_cast<unsigned long long>(last_sequence), static_cast<double>(last_latency_ns) / 1e6,
-                 static_cast<unsigned long long>(source_->stats().corrupt),
-                 static_cast<unsigned long long>(source_->stats().timeouts),
+                 static_cast<unsigned long long>(input_->stats().corrupt),
+                 static_cast<unsigned long long>(input_->stats().timeouts),
                  static_cast<unsigned long long>(summary.sink_failures),
-                 static_cast<unsigned long long>(watchdog_.trips()), tty ? "   " : "\n");
+                 static_cast<unsigned long long>(watchdog_.trips()), tty ? "   " : "");
+    // Images the estimator refused: shown only when there are any (scan boards never have them).
+    if (input_->estimator_errors() != 0) {
+      std::fprintf(status, ", estimator errors %llu", static_cast<unsigned long long>(input_->estimator_errors()));
+    }
+    std::fputs(tty ? "" : "\n", status);
     std::fflush(status);
   };
   auto publish_counted = [&](const core::PoseMsg& pose) {
@@ -127,9 +125,9 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
     last_status = s;
   };
   auto update_health = [&] {
-    const codec::CellHealth health{static_cast<std::uint32_t>(summary.frames),
-                                   static_cast<std::uint32_t>(source_->stats().timeouts),
-                                   static_cast<std::uint32_t>(source_->stats().corrupt),
+    const hal::SourceStats stats = input_->stats();
+    const codec::CellHealth health{static_cast<std::uint32_t>(summary.frames), static_cast<std::uint32_t>(stats.timeouts),
+                                   static_cast<std::uint32_t>(stats.corrupt),
                                    static_cast<std::uint32_t>(watchdog_.trips())};
     for (ServicedOutput* out : serviced_) out->set_health(health);
   };
@@ -140,7 +138,7 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
   auto finish = [&] {
     serving_done.store(true);
     service.join();
-    (void)source_->stop();
+    (void)input_->source().stop();
     for (auto& sink : sinks_) (void)sink->stop();
   };
 
@@ -151,19 +149,26 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
       break;
     }
     watchdog_.progress(clock_.now_ns(), StallWatchdog::Phase::acquiring);
-    auto scan = source_->acquire(timeout_ns);
+    auto acquired = input_->acquire(timeout_ns);
     const std::int64_t now = clock_.now_ns();
-    if (scan) {
+    if (acquired) {
       watchdog_.progress(clock_.now_ns(), StallWatchdog::Phase::estimating);
       std::uint64_t sequence = 0;
       {
         std::lock_guard lock(sinks_mutex_);
         sequence = sequence_++;
       }
-      core::PoseMsg pose = estimator_->update(scan->view, sequence);
-      const std::int64_t t_host_ns = scan->view.meta.stamp.t_host_ns;
-      (void)source_->release(*scan);
+      const std::uint64_t refused = input_->estimator_errors();
+      core::PoseMsg pose = input_->estimate(sequence);
+      const std::int64_t t_host_ns = input_->held_host_ns();
+      input_->release();  // before publishing: the camera may fill the buffer again meanwhile
       pose.latency_ns = clock_.now_ns() - t_host_ns;  // host clock: the sample time may be a sensor's
+      if (refused == 0 && input_->estimator_errors() != 0 && status != nullptr) {
+        // The first refused image says why on one line; later ones are counted in the status line.
+        char line[256];
+        std::fprintf(status, "%swarning: estimator refused an image (published fault): %s\n", tty ? "\n" : "",
+                     core::format_error(*input_->last_estimator_error(), line, sizeof line).data());
+      }
       ++summary.frames;
       update_health();
       publish_counted(pose);
@@ -171,7 +176,7 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
       last_sequence = pose.sequence;
       last_latency_ns = pose.latency_ns;
     } else {
-      const core::Error& e = scan.error();
+      const core::Error& e = acquired.error();
       if (e.code == Errc::end_of_stream) {
         summary.end_reason = "end of data";
         break;
@@ -210,8 +215,9 @@ core::Result<RunSummary> Runner::run(const std::atomic<bool>& stop, std::size_t 
   summary.watchdog_trips = watchdog_.trips();
   print_status(clock_.now_ns());
   if (tty) std::fputc('\n', status);
-  summary.timeouts = source_->stats().timeouts;
-  summary.corrupt = source_->stats().corrupt;
+  summary.timeouts = input_->stats().timeouts;
+  summary.corrupt = input_->stats().corrupt;
+  summary.estimator_errors = input_->estimator_errors();
   finish();
   return summary;
 }
