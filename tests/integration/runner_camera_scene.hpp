@@ -91,9 +91,9 @@ inline double rotation_error_deg(const Eigen::Isometry3d& a, const Eigen::Isomet
 }
 
 /// The planar-target estimator section for graf1 at `template_path`, intrinsics at `k_yaml`.
-inline std::string planar_target_yaml(const std::string& template_path, const std::string& k_yaml) {
+inline std::string planar_target_yaml(const std::string& template_path, const std::string& k_yaml, bool tracking = true) {
   return "estimator:\n  kind: planar-target\n  input: cam\n  planar_target:\n    template: " + template_path +
-         "\n    target_size_m: [0.8, 0.64]\n    intrinsics: " + k_yaml + "\n";
+         "\n    target_size_m: [0.8, 0.64]\n    intrinsics: " + k_yaml + "\n    tracking: " + (tracking ? "true" : "false") + "\n";
 }
 
 }  // namespace edgepose::test::camera

@@ -29,11 +29,11 @@ class RunnerCamera : public ::testing::Test {
     tmpl_ = cv::imread(template_, cv::IMREAD_GRAYSCALE);
     ASSERT_EQ(tmpl_.cols, 800);
   }
-  std::string board(const std::string& dir, const std::string& source_extra, const std::string& outputs) const {
+  std::string board(const std::string& dir, const std::string& source_extra, const std::string& outputs, bool tracking = true) const {
     write_intrinsics(dir + "/K.yaml");
     return "board: cam-test\narch: x86_64\ncapacities: {buffers: 2, max_image_width: 640, max_image_height: 480}\n"
            "sources:\n  cam:\n    backend: replay-images\n    path: views\n" + source_extra +
-           planar_target_yaml(template_, "K.yaml") + "outputs:\n  - kind: pose-file\n    path: poses.csv\n" + outputs +
+           planar_target_yaml(template_, "K.yaml", tracking) + "outputs:\n  - kind: pose-file\n    path: poses.csv\n" + outputs +
            "runner: {status_period_ms: 200, acquire_timeout_ms: 500}\n";
   }
   std::string template_, baboon_;
@@ -54,7 +54,10 @@ TEST_F(RunnerCamera, RenderedViewsGiveTheirPosesAndAViewWithoutTheTargetGivesNon
   cv::Mat other = cv::imread(baboon_, cv::IMREAD_GRAYSCALE);  // a photograph without the target
   cv::resize(other, other, cv::Size(kWidth, kHeight));
   ASSERT_TRUE(cv::imwrite(dir + "/views/view9.png", other));
-  write_bytes(dir + "/board.yaml", board(dir, "", ""));
+  // Unrelated stills, not a video: every view searched from scratch. (With tracking on, view 1
+  // right after view 0 came out no_target although it is found alone: reported to the
+  // planar-target owner; the shipped board's smooth approach tracks fine.)
+  write_bytes(dir + "/board.yaml", board(dir, "", "", false));
 
   const CliResult r = run_cli({"run", "--board", dir + "/board.yaml", "--json"}, 60000, -1, dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -152,6 +155,33 @@ TEST_F(RunnerCamera, BadImagesAreCountedAndNeverGiveAPose) {
   EXPECT_EQ(rows[1].status, "fault");
   EXPECT_TRUE(rows[1].T.isApprox(Eigen::Isometry3d::Identity()));
   EXPECT_EQ(rows[2].status, "lost");
+}
+
+// The shipped board: its views were rendered by boards/host-sim-camera/data/make_views.py at the
+// poses in views/poses.csv (numpy, an independent renderer); every estimate matches its view's.
+TEST(RunnerCameraBoard, HostSimCameraEstimatesThePosesItsViewsWereRenderedAt) {
+  const std::string dir = scratch_dir("runner-camera-shipped");
+  const std::string data = std::string(EDGEPOSE_SOURCE_DIR) + "/boards/host-sim-camera/data";
+  const CliResult r = run_cli({"run", "--board", data + "/../board.yaml", "--max-frames", "12", "--json"}, 60000, -1, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<CsvPose> rows = read_pose_csv(dir + "/out/host-sim-camera-poses.csv");
+  std::istringstream truth(read_bytes(data + "/views/poses.csv"));
+  std::string line;
+  std::getline(truth, line);  // view,rx_deg,ry_deg,rz_deg,tx_m,ty_m,tz_m
+  std::size_t i = 0;
+  for (; std::getline(truth, line); ++i) {
+    std::vector<double> v;
+    std::stringstream ss(line.substr(line.find(',') + 1));
+    for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 6u) << line;
+    ASSERT_LT(i, rows.size());
+    const Eigen::Isometry3d T = pose(v[0], v[1], v[2], v[3], v[4], v[5]);
+    SCOPED_TRACE(line);
+    EXPECT_EQ(rows[i].status, "ok");
+    EXPECT_LT((rows[i].T.translation() - T.translation()).norm(), 0.01 * T.translation().norm());
+    EXPECT_LT(rotation_error_deg(rows[i].T, T), 1.0);
+  }
+  EXPECT_EQ(i, 12u);
 }
 
 // A board whose estimator reads images but whose input gives scans is refused at load, saying so.

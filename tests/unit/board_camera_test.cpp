@@ -144,7 +144,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCamera{"scan_estimator_on_camera", "kind: planar-target\n  input: cam\n  planar_target:\n    template: data/target.png\n"
                   "    target_size_m: [0.5, 0.25]\n    intrinsics: data/K.yaml\n    detector: orb\n    deblur: rl\n    tracking: false\n",
                   "kind: scan-centroid\n  input: cam\n",
-                  "estimator.input: scan-centroid reads scans, got source 'cam' (aravis) which gives images")),
+                  "estimator.input: scan-centroid reads scans, got source 'cam' (aravis) which gives images"}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace
