@@ -1,3 +1,4 @@
 # SPDX-License-Identifier: Apache-2.0
+add_subdirectory(calibrate)  # edgepose calibrate camera/hand-eye (issue 5)
 add_subdirectory(edgepose)
 add_subdirectory(tunnel_sim)
