@@ -15,9 +15,10 @@ int cmd_tunnel_sim(int argc, char** argv);
 int cmd_bus_monitor(int argc, char** argv);
 int cmd_binpick(int argc, char** argv);
 int cmd_target(int argc, char** argv);
+int cmd_calibrate(int argc, char** argv);
 
 std::span<const Command> commands() {
-  static constexpr std::array<Command, 10> kCommands = {{
+  static constexpr std::array<Command, 11> kCommands = {{
       {"run", "run a board's pipeline: source -> estimator -> outputs", cmd_run},
       {"board", "validate a board file and list what it declares", cmd_board},
       {"odometry", "lidar odometry over a recorded sequence -> KITTI poses", cmd_odometry},
@@ -26,6 +27,7 @@ std::span<const Command> commands() {
       {"bus-monitor", "decode a cell's buses: Modbus register map, CAN pose frames, MAVLink", cmd_bus_monitor},
       {"binpick", "bin picking: fit per-axis OLS pose models with stepwise AIC selection", cmd_binpick},
       {"target", "locate a known planar target (template + size) in images -> camera-from-target pose", cmd_target},
+      {"calibrate", "camera intrinsics from chessboard views (K.yaml); hand-eye from robot/target poses (HE.yaml)", cmd_calibrate},
       {"cloud-info", "read a KITTI/PCD/PLY file and summarise it", cmd_cloud_info},
       {"version", "print version, architecture and built-in backends", cmd_version},
   }};
