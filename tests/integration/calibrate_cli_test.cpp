@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -72,11 +73,43 @@ TEST(CalibrateCli, CameraFromRenderedViewsWritesTheSampleLayout) {
   cv::Mat K, D;
   fs["camera_matrix"] >> K;
   fs["distortion_coefficients"] >> D;
-  EXPECT_NEAR(K.at<double>(0, 0), j["fx"].get<double>(), 1e-9);
+  EXPECT_NEAR(K.at<double>(0, 0), j["fx"].get<double>(), 1e-6 * K.at<double>(0, 0));  // JSON has 9 digits
   EXPECT_EQ(D.total(), 5u);
   EXPECT_EQ(static_cast<int>(fs["image_width"]), 640);
   EXPECT_EQ(static_cast<int>(fs["image_height"]), 480);
   EXPECT_EQ(static_cast<int>(fs["nframes"]), 12);
+}
+
+// OpenCV's left01..left14.jpg (no left10) through the CLI with the flags of the shipped
+// left_intrinsics.yml (flags 2: CALIB_FIX_ASPECT_RATIO, aspectRatio 1): the two files agree.
+TEST(CalibrateCli, CameraOnOpenCvSampleViewsAgreesWithTheShippedIntrinsics) {
+  const char* const left[] = {"left01.jpg", "left02.jpg", "left03.jpg", "left04.jpg", "left05.jpg", "left06.jpg", "left07.jpg",
+                              "left08.jpg", "left09.jpg", "left11.jpg", "left12.jpg", "left13.jpg", "left14.jpg"};
+  const std::string samples = EDGEPOSE_OPENCV_SAMPLES_DIR;
+  std::string fetch = "sh '" EDGEPOSE_SOURCE_DIR "/tests/data/fetch_opencv_samples.sh' '" + samples + "' left_intrinsics.yml";
+  for (const char* f : left) fetch += std::string(" ") + f;
+  if (std::system(fetch.c_str()) != 0) GTEST_SKIP() << "*** OpenCV samples unavailable (apt-get download opencv-doc failed) ***";
+  const std::string dir = scratch_dir("calib-cli-left");
+  std::vector<std::string> args = {"calibrate", "camera", "--board-size", "9x6", "--square-mm", "25",
+                                   "--fix-aspect-ratio", "1", "--out", dir + "/K.yaml"};
+  for (const char* f : left) args.push_back(samples + "/" + f);
+  const auto res = run_cli(args, 60000);
+  ASSERT_EQ(res.exit_code, 0) << res.err;
+  EXPECT_NE(res.out.find("calibrated from 13 of 13 images (640x480)"), std::string::npos) << res.out;
+  cv::FileStorage ours(dir + "/K.yaml", cv::FileStorage::READ), shipped(samples + "/left_intrinsics.yml", cv::FileStorage::READ);
+  ASSERT_TRUE(ours.isOpened() && shipped.isOpened());
+  for (const char* key : {"nframes", "image_width", "image_height", "board_width", "board_height", "flags"}) {
+    EXPECT_EQ(static_cast<int>(ours[key]), static_cast<int>(shipped[key])) << key;
+  }
+  cv::Mat K1, K2, D1, D2;
+  ours["camera_matrix"] >> K1;
+  shipped["camera_matrix"] >> K2;
+  ours["distortion_coefficients"] >> D1;
+  shipped["distortion_coefficients"] >> D2;
+  EXPECT_LT(cv::norm(K1, K2, cv::NORM_INF), 2.0) << K1 << K2;
+  EXPECT_LT(cv::norm(D1, D2, cv::NORM_INF), 0.05) << D1 << D2;
+  EXPECT_EQ(D1.size(), D2.size());  // 5x1
+  EXPECT_NEAR(static_cast<double>(ours["avg_reprojection_error"]), static_cast<double>(shipped["avg_reprojection_error"]), 0.05);
 }
 
 TEST(CalibrateCli, CameraErrorsAreOneLineAndExit2) {
@@ -186,9 +219,17 @@ TEST(CalibrateCli, HandEyeErrorsNameTheFileLineOrProblem) {
     EXPECT_EQ(line_count(res.err), 1) << res.err;
   }
   EXPECT_FALSE(std::filesystem::exists(out));
-  // Target poses in the wrong convention: accepted, but the mismatch is pointed out.
-  const auto res = run_cli({"calibrate", "hand-eye", "--mode", "eye-in-hand", "--robot", r, "--target", t,
-                            "--target-rotation", "fixed_xyz", "--out", out});
+  // Target poses in the wrong convention: accepted, but the residual is pointed out.
+  auto res = run_cli({"calibrate", "hand-eye", "--mode", "eye-in-hand", "--robot", r, "--target", t,
+                      "--target-rotation", "fixed_xyz", "--out", out});
+  EXPECT_EQ(res.exit_code, 0) << res.err;
+  EXPECT_NE(res.err.find("warning: rotation residual"), std::string::npos) << res.err;
+  // Target rows out of order: the motions no longer rotate by the same angles.
+  auto shuffled = cell.T_cam_target;
+  std::swap(shuffled[0], shuffled[3]);
+  std::swap(shuffled[1], shuffled[4]);
+  write_bytes(dir + "/shuffled.csv", pose_csv(shuffled));
+  res = run_cli({"calibrate", "hand-eye", "--mode", "eye-in-hand", "--robot", r, "--target", dir + "/shuffled.csv", "--out", out});
   EXPECT_NE(res.err.find("rotate by different angles"), std::string::npos) << res.err;
 }
 

@@ -55,13 +55,13 @@ int usage_error(const char* sub, const std::string& what) {
   return kExitUsage;
 }
 
+#if defined(EDGEPOSE_HAVE_CALIBRATE)
+
 bool parse_double(const char* s, double& out) {
   char* end = nullptr;
   out = std::strtod(s, &end);
   return end != s && *end == '\0' && out == out && out > -1e300 && out < 1e300;
 }
-
-#if defined(EDGEPOSE_HAVE_CALIBRATE)
 
 std::string number_list(const double* v, std::size_t n) {
   std::string s = "[";
