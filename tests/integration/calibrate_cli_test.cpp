@@ -127,6 +127,7 @@ TEST(CalibrateCli, CameraErrorsAreOneLineAndExit2) {
       {{"--board-size", "9x6", "--square-mm", "25", "--out", out, dir + "/a.png", dir + "/b.png"},
        "only 0 of 2 images show the 9x6 board"},
       {{"--board-size", "9", "--square-mm", "25", "--out", out, dir + "/a.png"}, "--board-size '9' is not CxR"},
+      {{"--board-size", "9x6mm", "--square-mm", "25", "--out", out, dir + "/a.png"}, "--board-size '9x6mm' is not CxR"},
       {{"--board-size", "9x6", "--out", out, dir + "/a.png"}, "--square-mm S is required"},
       {{"--board-size", "9x6", "--square-mm", "25", dir + "/a.png"}, "--out K.yaml is required"},
       {{"--board-size", "9x6", "--square-mm", "25", "--out", out, dir + "/trunc.png"}, "trunc.png: cannot read"},

@@ -109,6 +109,8 @@ core::Result<CameraCalibration> calibrate_camera(const std::vector<ChessboardVie
   out.camera.width = image_size.width;
   out.camera.height = image_size.height;
   for (int i = 0; i < 4 && i < static_cast<int>(std_intr.total()); ++i) out.std_dev_fx_fy_cx_cy(i) = std_intr.at<double>(i);
+  // With the aspect ratio held, fx = aspect * fy is not a free parameter (OpenCV reports 0).
+  if (config.fix_aspect_ratio) out.std_dev_fx_fy_cx_cy(0) = config.aspect_ratio * out.std_dev_fx_fy_cx_cy(1);
   for (std::size_t i = 0; i < used.size(); ++i) {
     CalibrationView v;
     v.name = used[i]->name;

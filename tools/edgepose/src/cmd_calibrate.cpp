@@ -108,7 +108,9 @@ int camera(int argc, char** argv) {
       config.fix_principal_point = true;
     } else if (arg == "--board-size") {
       if (!need("CxR")) return usage_error(kSub, "--board-size needs a value: CxR inner corners, e.g. 9x6");
-      if (std::sscanf(v, "%dx%d", &config.board.cols, &config.board.rows) != 2 || config.board.cols < 2 ||
+      int used = 0;
+      if (std::sscanf(v, "%dx%d%n", &config.board.cols, &config.board.rows, &used) != 2 || v[used] != '\0' ||
+          config.board.cols < 2 ||
           config.board.rows < 2 || config.board.cols > 100 || config.board.rows > 100) {
         return usage_error(kSub, std::string("--board-size '") + v + "' is not CxR inner corners (2..100 each), e.g. 9x6");
       }
