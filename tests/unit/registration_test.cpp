@@ -8,6 +8,7 @@
 #include <random>
 
 #include "edgepose/est/registration/icp.hpp"
+#include "edgepose/est/registration/scan_normals.hpp"
 #include "edgepose/est/registration/se3.hpp"
 #include "edgepose/est/registration/voxel_grid.hpp"
 #include "edgepose/est/registration/voxel_map.hpp"
@@ -95,6 +96,15 @@ Eigen::Matrix4d read_matrix(const std::string& path) {
   return m;
 }
 
+// Adds points seen from the origin to `map` with the normals their own neighbourhoods give.
+void add_with_normals(VoxelMap& map, const std::vector<Eigen::Vector3d>& points) {
+  ScanNormals normals({}, points.size());
+  std::vector<Eigen::Vector3f> n;
+  n.reserve(points.size());
+  normals.compute(points, n);
+  map.add(points, n);
+}
+
 // The real pair's reference transform is itself a careful registration (see shared/data).
 TEST(Icp, RealOutdoorPairWithin5cmAndHalfADegree) {
   const auto target = to_eigen(test::load_cloud(test::shared_data("lidar_pair_outdoor/251370668.pcd")));
@@ -109,7 +119,7 @@ TEST(Icp, RealOutdoorPairWithin5cmAndHalfADegree) {
   for (IcpMethod method : {IcpMethod::point_to_plane, IcpMethod::point_to_point, IcpMethod::ndt}) {
     VoxelMap::Config mc{method == IcpMethod::ndt ? 1.0 : 0.5, 20, 200};
     VoxelMap map(mc, 200000);
-    map.add(target_ds);
+    add_with_normals(map, target_ds);
     IcpConfig cfg;
     cfg.method = method;
     cfg.max_iterations = 100;
@@ -161,7 +171,7 @@ std::vector<Eigen::Vector3d> corridor(double length, bool with_arches, unsigned 
 TEST(Icp, FeaturelessCorridorIsDegenerateAlongItsAxisAndHoldsThePrior) {
   const auto target = corridor(20, false);
   VoxelMap map({0.3, 20, 100}, 100000);
-  map.add(target);
+  add_with_normals(map, target);
   std::vector<Eigen::Vector3d> source;
   const Eigen::Isometry3d truth = se3_exp((Vector6d() << 0.5, 0.05, -0.03, 0.0, 0.0, 0.02).finished());
   for (const auto& p : corridor(6, false, 1)) source.push_back(truth.inverse() * p);
@@ -179,7 +189,7 @@ TEST(Icp, FeaturelessCorridorIsDegenerateAlongItsAxisAndHoldsThePrior) {
 TEST(Icp, FeaturesAlongTheCorridorRemoveTheDegeneracy) {
   const auto target = corridor(20, true);
   VoxelMap map({0.3, 200, 100}, 100000);  // room for the whole dense wall in each voxel
-  map.add(target);
+  add_with_normals(map, target);
   std::vector<Eigen::Vector3d> source;
   // An along-axis error of 8 cm, the size a motion prediction misses by at 10 Hz.
   const Eigen::Isometry3d truth = se3_exp((Vector6d() << 0.08, 0.05, -0.03, 0.01, -0.01, 0.02).finished());

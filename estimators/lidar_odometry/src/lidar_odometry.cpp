@@ -20,6 +20,7 @@ LidarOdometry::LidarOdometry(const Config& config, const Capacity& capacity)
     : config_(config),
       capacity_(capacity),
       grid_(capacity.max_points),
+      normals_(config.normals, capacity.max_points),
       map_({config.voxel_m, config.max_points_per_voxel, config.map_radius_m, config.normal_radius_m}, capacity.max_map_voxels),
       threshold_({config.threshold.initial_threshold_m, config.threshold.min_motion_m, config.max_range_m,
                   config.threshold.max_threshold_m}) {
@@ -28,6 +29,10 @@ LidarOdometry::LidarOdometry(const Config& config, const Capacity& capacity)
   reserve_all(ws_.icp_points, capacity.max_points);
   reserve_all(ws_.world_points, capacity.max_points);
   ws_.times_s.reserve(capacity.max_points);
+  ws_.normals.reserve(capacity.max_points);
+  ws_.ranges.reserve(capacity.max_points);
+  ws_.icp_index.reserve(capacity.max_points);
+  ws_.icp_normals.reserve(capacity.max_points);
 }
 
 void LidarOdometry::reset() noexcept {
@@ -81,7 +86,15 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
   // Two samples of the sweep (KISS-ICP Sec. III-B): a fine one for the map, a coarse one to register.
   result.points_dropped += grid_.downsample(ws_.points, config_.map_sample_m, ws_.map_points).dropped;
   if (config_.outlier_radius_m > 0) grid_.remove_isolated(ws_.map_points, config_.outlier_radius_m, config_.outlier_min_neighbours);
-  grid_.downsample(ws_.map_points, config_.scan_sample_m, ws_.icp_points);
+  // Normals in the sensor frame from the fine sample; the coarse sample carries its points' own.
+  normals_.compute(ws_.map_points, ws_.normals);
+  grid_.select(ws_.map_points, config_.scan_sample_m, ws_.icp_index);
+  ws_.icp_points.clear();
+  ws_.icp_normals.clear();
+  for (const std::int32_t i : ws_.icp_index) {
+    ws_.icp_points.push_back(ws_.map_points[static_cast<std::size_t>(i)]);
+    ws_.icp_normals.push_back(ws_.normals[static_cast<std::size_t>(i)]);
+  }
   result.points_used = ws_.icp_points.size();
 
   const Eigen::Isometry3d predicted = pose_ * predicted_delta;
@@ -90,7 +103,8 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
     result.converged = true;
   } else {
     result.threshold_m = threshold_.threshold_m();
-    const IcpResult icp = align(ws_.icp_points, map_, predicted, result.threshold_m, result.threshold_m / 3.0, config_.icp);
+    const double kernel_m = config_.kernel_scale_m > 0 ? config_.kernel_scale_m : result.threshold_m / 3.0;
+    const IcpResult icp = align(ws_.icp_points, map_, predicted, result.threshold_m, kernel_m, config_.icp, ws_.icp_normals);
     result.T_world_lidar = icp.T_map_source;
     result.converged = icp.converged;
     result.iterations = icp.iterations;
@@ -133,6 +147,9 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
   if (result.status != core::PoseStatus::lost) {
     last_delta_ = first_ ? Eigen::Isometry3d::Identity() : pose_.inverse() * result.T_world_lidar;
   }
+  // Keep the rotation orthonormal: Isometry3d::inverse() transposes it, and the constant-velocity
+  // product pose * (pose_prev^-1 * pose) doubles any skew each sweep.
+  result.T_world_lidar.linear() = Eigen::Quaterniond(result.T_world_lidar.linear()).normalized().toRotationMatrix();
   pose_ = result.T_world_lidar;
   first_ = false;
 
@@ -140,7 +157,11 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
   if (config_.mode == Mode::frame_to_frame) map_.clear();
   ws_.world_points.clear();
   for (const Eigen::Vector3d& p : ws_.map_points) ws_.world_points.push_back(pose_ * p);
-  result.points_dropped += map_.add(ws_.world_points);
+  const Eigen::Matrix3f R = pose_.linear().cast<float>();
+  for (Eigen::Vector3f& n : ws_.normals) n = R * n;
+  ws_.ranges.clear();
+  for (const Eigen::Vector3d& p : ws_.map_points) ws_.ranges.push_back(static_cast<float>(p.norm()));
+  result.points_dropped += map_.add(ws_.world_points, ws_.normals, ws_.ranges);
   map_.evict_far_from(pose_.translation());
   return result;
 }

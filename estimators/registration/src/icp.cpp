@@ -46,11 +46,12 @@ struct Accumulator {
   }
 };
 
-void accumulate(std::span<const Eigen::Vector3d> source, const VoxelMap& map, const Eigen::Isometry3d& T,
-                double max_corr, double scale, const IcpConfig& config, Accumulator& acc) {
+void accumulate(std::span<const Eigen::Vector3d> source, std::span<const Eigen::Vector3f> source_normals,
+                const VoxelMap& map, const Eigen::Isometry3d& T, double max_corr, double scale, const IcpConfig& config,
+                Accumulator& acc) {
   VoxelMap::Neighbour nn;
-  for (const Eigen::Vector3d& ps : source) {
-    const Eigen::Vector3d p = T * ps;
+  for (std::size_t i = 0; i < source.size(); ++i) {
+    const Eigen::Vector3d p = T * source[i];
     if (config.method == IcpMethod::ndt) {
       const std::int32_t cell = map.voxel_at(p);
       if (cell < 0) continue;
@@ -69,14 +70,17 @@ void accumulate(std::span<const Eigen::Vector3d> source, const VoxelMap& map, co
     }
     if (!map.nearest(p, max_corr, nn)) continue;
     const Eigen::Vector3d d = p - nn.point;
-    const VoxelMap::Shape& s = map.shape(nn.voxel);
-    if (s.planar) acc.add_constraint(p, s.normal);
+    bool has_normal = !nn.normal.isZero(0);
+    if (has_normal && !source_normals.empty() && !source_normals[i].isZero(0)) {
+      has_normal = std::abs(nn.normal.dot(T.linear() * source_normals[i].cast<double>())) >= config.normal_agreement_cos;
+    }
+    if (has_normal) acc.add_constraint(p, nn.normal);
     if (config.method == IcpMethod::point_to_plane) {
-      // Only planar voxels: a point-to-point fallback would let the lidar's own ring pattern,
-      // which moves with the sensor, pull the estimate towards zero motion along a wall.
-      if (!s.planar) continue;
-      const double r = s.normal.dot(d);
-      acc.add_plane(p, s.normal, r, robust_weight(config.kernel, std::abs(r), scale));
+      // Only points with a normal: a point-to-point fallback would let the lidar's own ring
+      // pattern, which moves with the sensor, pull the estimate towards zero motion along a wall.
+      if (!has_normal) continue;
+      const double r = nn.normal.dot(d);
+      acc.add_plane(p, nn.normal, r, robust_weight(config.kernel, std::abs(r), scale));
       acc.sum_sq += r * r;
       ++acc.n;
       continue;
@@ -107,12 +111,13 @@ std::optional<IcpMethod> parse_icp_method(std::string_view name) noexcept {
 }
 
 IcpResult align(std::span<const Eigen::Vector3d> source, const VoxelMap& map, const Eigen::Isometry3d& initial,
-                double max_correspondence_m, double kernel_scale, const IcpConfig& config) noexcept {
+                double max_correspondence_m, double kernel_scale, const IcpConfig& config,
+                std::span<const Eigen::Vector3f> source_normals) noexcept {
   IcpResult result;
   result.T_map_source = initial;
   for (int it = 0; it < config.max_iterations; ++it) {
     Accumulator acc;
-    accumulate(source, map, result.T_map_source, max_correspondence_m, kernel_scale, config, acc);
+    accumulate(source, source_normals, map, result.T_map_source, max_correspondence_m, kernel_scale, config, acc);
     result.iterations = it + 1;
     result.correspondences = acc.n;
     result.H = acc.H;

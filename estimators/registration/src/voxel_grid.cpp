@@ -3,22 +3,38 @@
 
 namespace edgepose::est {
 
-VoxelGrid::VoxelGrid(std::size_t max_points) : index_(max_points), counts_(max_points, 0), max_points_(max_points) {}
+VoxelGrid::VoxelGrid(std::size_t max_points) : index_(max_points), counts_(max_points, 0), max_points_(max_points) {
+  selected_.reserve(max_points);
+}
 
-VoxelGrid::Counts VoxelGrid::downsample(std::span<const Eigen::Vector3d> in, double voxel_m,
-                                        std::vector<Eigen::Vector3d>& out) noexcept {
+VoxelGrid::Counts VoxelGrid::select(std::span<const Eigen::Vector3d> in, double voxel_m,
+                                    std::vector<std::int32_t>& kept) noexcept {
   Counts counts;
-  out.clear();
+  kept.clear();
   index_.clear();
   const double inv = 1.0 / voxel_m;
-  for (const Eigen::Vector3d& p : in) {
-    if (index_.find(voxel_of(p, inv)) != VoxelHashIndex::kNone) continue;
-    if (out.size() == out.capacity() || !index_.insert(voxel_of(p, inv), static_cast<std::int32_t>(out.size()))) {
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const VoxelKey key = voxel_of(in[i], inv);
+    if (index_.find(key) != VoxelHashIndex::kNone) continue;
+    if (kept.size() == kept.capacity() || !index_.insert(key, static_cast<std::int32_t>(kept.size()))) {
       ++counts.dropped;
       continue;
     }
-    out.push_back(p);  // within the reserved capacity: no allocation
+    kept.push_back(static_cast<std::int32_t>(i));  // within the reserved capacity: no allocation
   }
+  counts.kept = kept.size();
+  return counts;
+}
+
+VoxelGrid::Counts VoxelGrid::downsample(std::span<const Eigen::Vector3d> in, double voxel_m,
+                                        std::vector<Eigen::Vector3d>& out) noexcept {
+  Counts counts = select(in, voxel_m, selected_);
+  out.clear();
+  for (const std::int32_t i : selected_) {
+    if (out.size() == out.capacity()) continue;  // counted below
+    out.push_back(in[static_cast<std::size_t>(i)]);
+  }
+  counts.dropped += selected_.size() - out.size();
   counts.kept = out.size();
   return counts;
 }

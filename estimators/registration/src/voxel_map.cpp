@@ -28,6 +28,8 @@ VoxelMap::VoxelMap(const Config& config, std::size_t max_voxels)
       index_(max_voxels),
       records_(max_voxels),
       points_(max_voxels * static_cast<std::size_t>(config.max_points_per_voxel)),
+      normals_(points_.size(), Eigen::Vector3f::Zero()),
+      ranges_(points_.size(), 0.0f),
       shapes_(max_voxels),
       shape_version_(max_voxels, 0) {}
 
@@ -37,10 +39,12 @@ void VoxelMap::clear() noexcept {
   ++version_;
 }
 
-std::size_t VoxelMap::add(std::span<const Eigen::Vector3d> points) noexcept {
+std::size_t VoxelMap::add(std::span<const Eigen::Vector3d> points, std::span<const Eigen::Vector3f> normals,
+                          std::span<const float> ranges) noexcept {
   std::size_t dropped = 0;
   const auto per_voxel = static_cast<std::size_t>(config_.max_points_per_voxel);
-  for (const Eigen::Vector3d& p : points) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d& p = points[i];
     const VoxelKey key = voxel_of(p, inv_voxel_);
     std::int32_t slot = index_.find(key);
     if (slot == VoxelHashIndex::kNone) {
@@ -50,11 +54,23 @@ std::size_t VoxelMap::add(std::span<const Eigen::Vector3d> points) noexcept {
       }
       slot = static_cast<std::int32_t>(records_used_++);
       index_.insert(key, slot);
-      records_[static_cast<std::size_t>(slot)] = {key, 0};
+      records_[static_cast<std::size_t>(slot)] = {key, 0, 0};
     }
     Record& r = records_[static_cast<std::size_t>(slot)];
+    const std::size_t base = static_cast<std::size_t>(slot) * per_voxel;
+    const float range = ranges.empty() ? 0.0f : ranges[i];
+    int at = -1;
     if (r.count < config_.max_points_per_voxel) {
-      points_[static_cast<std::size_t>(slot) * per_voxel + static_cast<std::size_t>(r.count++)] = p;
+      at = r.count++;
+    } else if (range < 0.5f * ranges_[base + static_cast<std::size_t>(r.farthest)]) {
+      at = r.farthest;
+    }
+    if (at < 0) continue;
+    points_[base + static_cast<std::size_t>(at)] = p;
+    normals_[base + static_cast<std::size_t>(at)] = normals.empty() ? Eigen::Vector3f::Zero() : normals[i];
+    ranges_[base + static_cast<std::size_t>(at)] = range;
+    if (at == r.farthest || range > ranges_[base + static_cast<std::size_t>(r.farthest)]) {
+      r.farthest = static_cast<int>(std::max_element(&ranges_[base], &ranges_[base] + r.count) - &ranges_[base]);
     }
   }
   ++version_;
@@ -75,6 +91,8 @@ void VoxelMap::evict_far_from(const Eigen::Vector3d& center) noexcept {
     if (kept != i) {
       records_[kept] = r;
       std::copy_n(&points_[i * per_voxel], r.count, &points_[kept * per_voxel]);
+      std::copy_n(&normals_[i * per_voxel], r.count, &normals_[kept * per_voxel]);
+      std::copy_n(&ranges_[i * per_voxel], r.count, &ranges_[kept * per_voxel]);
     }
     ++kept;
   }
@@ -120,6 +138,7 @@ bool VoxelMap::nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbou
           if (d < best) {
             best = d;
             out.point = pts[i];
+            out.normal = normals_[static_cast<std::size_t>(slot) * static_cast<std::size_t>(config_.max_points_per_voxel) + static_cast<std::size_t>(i)].cast<double>();
             out.voxel = slot;
             found = true;
           }

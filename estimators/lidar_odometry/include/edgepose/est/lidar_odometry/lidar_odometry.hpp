@@ -13,6 +13,7 @@
 #include "edgepose/est/lidar_odometry/adaptive_threshold.hpp"
 #include "edgepose/est/lidar_odometry/deskew.hpp"
 #include "edgepose/est/registration/icp.hpp"
+#include "edgepose/est/registration/scan_normals.hpp"
 #include "edgepose/est/registration/voxel_grid.hpp"
 #include "edgepose/est/registration/voxel_map.hpp"
 
@@ -37,7 +38,9 @@ class LidarOdometry {
     /// points give unbiased normals; one sweep's ring lines alone do not.
     double voxel_m = 1.0;
     int max_points_per_voxel = 100;
-    double normal_radius_m = 0.0;  ///< plane-fit radius (0: voxel_m); smaller suits curved roofs if two rings fit
+    double normal_radius_m = 0.0;  ///< NDT cells' fit radius (0: voxel_m)
+    ScanNormals::Config normals;   ///< each map point's normal, from its own sweep
+    double kernel_scale_m = 0.0;   ///< robust kernel width; 0: a third of the correspondence threshold (KISS-ICP)
     double map_sample_m = 0.1;     ///< a sweep is thinned to one point per cell of this size for the map
     double scan_sample_m = 0.3;    ///< and to this for registration (KISS-ICP samples twice too)
     double map_radius_m = 40.0;    ///< map voxels beyond this from the sensor are evicted
@@ -101,6 +104,10 @@ class LidarOdometry {
     std::vector<Eigen::Vector3d> map_points;   // 0.5 voxel sample, added to the map
     std::vector<Eigen::Vector3d> icp_points;   // 1.5 voxel sample, registered
     std::vector<Eigen::Vector3d> world_points;
+    std::vector<Eigen::Vector3f> normals;      // of map_points, sensor then world frame
+    std::vector<float> ranges;                 // of map_points
+    std::vector<std::int32_t> icp_index;       // icp_points as indices into map_points
+    std::vector<Eigen::Vector3f> icp_normals;  // their normals, sensor frame
   };
   std::size_t crop(const core::PointsView& sweep) noexcept;
 
@@ -108,6 +115,7 @@ class LidarOdometry {
   Capacity capacity_;
   Workspace ws_;
   VoxelGrid grid_;
+  ScanNormals normals_;
   VoxelMap map_;
   AdaptiveThreshold threshold_;
   Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();

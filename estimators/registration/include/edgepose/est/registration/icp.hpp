@@ -16,7 +16,7 @@ namespace edgepose::est {
 
 enum class IcpMethod : std::uint8_t {
   point_to_point,  ///< r = T p - q, q the nearest map point (Besl & McKay 1992)
-  point_to_plane,  ///< r = n . (T p - q), n the normal of q's voxel (Chen & Medioni 1992)
+  point_to_plane,  ///< r = n . (T p - q), n the normal of map point q (Chen & Medioni 1992)
   ndt,             ///< r = T p - mu with the cell's inverse covariance, score-weighted (Magnusson 2009)
 };
 
@@ -34,6 +34,9 @@ struct IcpConfig {
   /// direction seen by a fraction f of the normals scores about f (translation, unitless).
   double degeneracy_threshold = 0.003;
   double damping = 0.0;  ///< Levenberg-Marquardt-style lambda added to H's diagonal (0: Gauss-Newton)
+  /// Point-to-plane pairs whose source and map normals differ by more than acos of this are
+  /// not the same surface (a face that came into view beside a mapped one): skipped.
+  double normal_agreement_cos = 0.8;
 };
 
 struct IcpResult {
@@ -48,8 +51,10 @@ struct IcpResult {
 
 /// Aligns `source` (points in the source frame) to `map`, starting from `initial`.
 /// Correspondences farther than max_correspondence_m are rejected; kernel_scale sets the
-/// robust kernel's width (KISS-ICP uses a third of the threshold).
+/// robust kernel's width (KISS-ICP uses a third of the threshold). `source_normals`, when not
+/// empty, holds one normal per source point (zero: none) for the normal agreement test.
 IcpResult align(std::span<const Eigen::Vector3d> source, const VoxelMap& map, const Eigen::Isometry3d& initial,
-                double max_correspondence_m, double kernel_scale, const IcpConfig& config) noexcept;
+                double max_correspondence_m, double kernel_scale, const IcpConfig& config,
+                std::span<const Eigen::Vector3f> source_normals = {}) noexcept;
 
 }  // namespace edgepose::est

@@ -24,6 +24,8 @@ class VoxelGrid {
     std::size_t dropped = 0;
   };
   Counts downsample(std::span<const Eigen::Vector3d> in, double voxel_m, std::vector<Eigen::Vector3d>& out) noexcept;
+  /// The same choice as indices into `in`, for data that travels with the points (normals).
+  Counts select(std::span<const Eigen::Vector3d> in, double voxel_m, std::vector<std::int32_t>& kept) noexcept;
 
   /// Radius outlier removal on a grid: keeps points whose 3x3x3 block of `radius_m` voxels
   /// holds at least `min_neighbours` other points (lone returns from dust or the drone's own
@@ -33,6 +35,7 @@ class VoxelGrid {
  private:
   VoxelHashIndex index_;
   std::vector<std::int32_t> counts_;
+  std::vector<std::int32_t> selected_;  // downsample's choice
   std::size_t max_points_;
 };
 

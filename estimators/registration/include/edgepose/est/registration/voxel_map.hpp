@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 /// VoxelMap: the local map of registration targets: a voxel hash holding a bounded number of
-/// points per voxel (KISS-ICP, Vizzo et al. 2023, Sec. III-C), with each voxel's plane and
-/// distribution computed on demand for point-to-plane ICP and NDT. Fixed memory.
+/// points per voxel (KISS-ICP, Vizzo et al. 2023, Sec. III-C), each with the surface normal its
+/// sweep gave it (ScanNormals), and each voxel's plane and distribution computed on demand for
+/// NDT. Fixed memory.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,8 +25,13 @@ class VoxelMap {
   VoxelMap(const Config& config, std::size_t max_voxels);
 
   void clear() noexcept;
-  /// Adds world-frame points. Returns how many were dropped because the map was full.
-  std::size_t add(std::span<const Eigen::Vector3d> points) noexcept;
+  /// Adds world-frame points, with their world-frame normals (zero: none) and the range each
+  /// was measured at, when those spans are not empty (then one per point). A full voxel trades
+  /// its farthest-measured point for a new one measured at under half that range: a place
+  /// first seen 30 m ahead is mapped again, better, when the sensor gets there (small pose
+  /// errors grow with range). Returns how many points were dropped because the map was full.
+  std::size_t add(std::span<const Eigen::Vector3d> points, std::span<const Eigen::Vector3f> normals = {},
+                  std::span<const float> ranges = {}) noexcept;
   /// Forgets voxels farther than max_distance_m from `center` (rebuilds the index in place).
   void evict_far_from(const Eigen::Vector3d& center) noexcept;
 
@@ -33,6 +39,7 @@ class VoxelMap {
   /// around q, skipping voxels whose box is already farther than the best so far.
   struct Neighbour {
     Eigen::Vector3d point = Eigen::Vector3d::Zero();
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< the point's own normal; zero: none
     std::int32_t voxel = -1;
     double distance_sq = 0;
   };
@@ -61,6 +68,7 @@ class VoxelMap {
   struct Record {
     VoxelKey key;
     int count = 0;
+    int farthest = 0;  ///< index of the point measured at the longest range
   };
   void rebuild_index() noexcept;
   const Eigen::Vector3d* points_of(std::size_t record) const noexcept {
@@ -73,6 +81,8 @@ class VoxelMap {
   VoxelHashIndex index_;
   std::vector<Record> records_;
   std::vector<Eigen::Vector3d> points_;  // max_voxels * max_points_per_voxel
+  std::vector<Eigen::Vector3f> normals_; // one per point slot
+  std::vector<float> ranges_;            // one per point slot
   mutable std::vector<Shape> shapes_;
   mutable std::vector<std::uint32_t> shape_version_;  // map version each shape was computed at
   std::uint32_t version_ = 1;                          // bumped by every change of the map

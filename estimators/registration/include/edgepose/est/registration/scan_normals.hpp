@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: Apache-2.0
+/// ScanNormals: a surface normal at every point of one sweep, fitted to the sweep's own points
+/// around that point (not around a voxel's centroid), with a range-dependent radius so that the
+/// neighbourhood spans several lidar rings. Fixed memory.
+#pragma once
+
+#include <Eigen/Core>
+#include <span>
+#include <vector>
+
+#include "edgepose/est/registration/voxel_hash_index.hpp"
+
+namespace edgepose::est {
+
+class ScanNormals {
+ public:
+  struct Config {
+    /// Neighbourhood radius = clamp(radius_per_range * range, min_radius_m, max_radius_m). A
+    /// VLP-16's rings are 2 deg apart: 0.09 rad of range reaches about two rings each side.
+    double radius_per_range = 0.09;
+    double min_radius_m = 0.2;
+    double max_radius_m = 0.8;
+    int min_points = 6;
+    /// Normals seen at grazing incidence, |cos| between ray and normal below this, are dropped:
+    /// far floor and roof between steel sets give a sawtooth whose sampling moves with the
+    /// sensor's pitch and biases pitch and height (docs/lidar-odometry.md).
+    double min_incidence_cos = 0.25;
+  };
+  /// Room for `max_points` points. Allocates once.
+  ScanNormals(const Config& config, std::size_t max_points);
+
+  /// normals[i] is the unit normal at points[i] (in the points' frame, the sensor at the
+  /// origin), or zero where the neighbourhood is not a plane spread in two directions or is seen
+  /// at grazing incidence: a lone
+  /// ring is a curve whose best-fit "normal" tilts with the sensor (see docs/lidar-odometry.md).
+  /// `normals` must have capacity for points.size(); it is overwritten. Never allocates.
+  void compute(std::span<const Eigen::Vector3d> points, std::vector<Eigen::Vector3f>& normals) noexcept;
+
+ private:
+  Config config_;
+  double cell_m_;
+  VoxelHashIndex index_;
+  std::vector<std::int32_t> cell_of_point_;
+  std::vector<std::int32_t> cell_start_;   // counting sort: the points of cell c are
+  std::vector<std::int32_t> cell_fill_;    // order_[cell_start_[c] .. + count)
+  std::vector<std::int32_t> order_;
+  std::vector<VoxelKey> cell_key_;
+};
+
+}  // namespace edgepose::est

@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "edgepose/est/registration/scan_normals.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+namespace edgepose::est {
+
+namespace {
+// Pauly et al. 2002 surface variation: thin across the surface, spread along it in two
+// directions (the same tests VoxelMap applies to its voxels' planes).
+constexpr double kPlanarRatio = 0.1;
+constexpr double kMinSpreadRatio = 0.05;
+}  // namespace
+
+ScanNormals::ScanNormals(const Config& config, std::size_t max_points)
+    : config_(config),
+      cell_m_(config.max_radius_m / 2.0),  // a +-2 cell search covers the largest radius
+      index_(max_points),
+      cell_of_point_(max_points),
+      cell_start_(max_points + 1),
+      cell_fill_(max_points),
+      order_(max_points),
+      cell_key_(max_points) {}
+
+void ScanNormals::compute(std::span<const Eigen::Vector3d> points, std::vector<Eigen::Vector3f>& normals) noexcept {
+  const std::size_t n = std::min(points.size(), order_.size());
+  normals.clear();
+  normals.resize(points.size(), Eigen::Vector3f::Zero());  // within capacity: no allocation
+  index_.clear();
+  const double inv = 1.0 / cell_m_;
+  std::size_t cells = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const VoxelKey k = voxel_of(points[i], inv);
+    std::int32_t c = index_.find(k);
+    if (c == VoxelHashIndex::kNone) {
+      c = static_cast<std::int32_t>(cells);
+      index_.insert(k, c);
+      cell_key_[cells] = k;
+      cell_fill_[cells++] = 0;
+    }
+    cell_of_point_[i] = c;
+    ++cell_fill_[static_cast<std::size_t>(c)];
+  }
+  cell_start_[0] = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    cell_start_[c + 1] = cell_start_[c] + cell_fill_[c];
+    cell_fill_[c] = 0;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<std::size_t>(cell_of_point_[i]);
+    order_[static_cast<std::size_t>(cell_start_[c] + cell_fill_[c]++)] = static_cast<std::int32_t>(i);
+  }
+
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d& p = points[i];
+    const double radius = std::clamp(config_.radius_per_range * p.norm(), config_.min_radius_m, config_.max_radius_m);
+    const double radius_sq = radius * radius;
+    const int reach = static_cast<int>(std::ceil(radius * inv - 1e-9));
+    const VoxelKey home = cell_key_[static_cast<std::size_t>(cell_of_point_[i])];
+    // Moments about p itself: the fitted plane passes near the point it is used for.
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
+    int count = 0;
+    for (int dx = -reach; dx <= reach; ++dx) {
+      for (int dy = -reach; dy <= reach; ++dy) {
+        for (int dz = -reach; dz <= reach; ++dz) {
+          const std::int32_t c = index_.find(home + VoxelKey(dx, dy, dz));
+          if (c == VoxelHashIndex::kNone) continue;
+          const auto cu = static_cast<std::size_t>(c);
+          for (std::int32_t k = cell_start_[cu]; k < cell_start_[cu + 1]; ++k) {
+            const Eigen::Vector3d d = points[static_cast<std::size_t>(order_[static_cast<std::size_t>(k)])] - p;
+            if (d.squaredNorm() > radius_sq) continue;
+            sum += d;
+            sum_sq.noalias() += d * d.transpose();
+            ++count;
+          }
+        }
+      }
+    }
+    if (count < config_.min_points) continue;
+    const Eigen::Vector3d mean = sum / count;
+    eig.computeDirect((sum_sq - count * mean * mean.transpose()) / (count - 1));
+    const Eigen::Vector3d ev = eig.eigenvalues().cwiseMax(0.0);  // ascending
+    const Eigen::Vector3d normal = eig.eigenvectors().col(0);
+    const bool planar = ev(0) < kPlanarRatio * ev(1) && ev(1) > kMinSpreadRatio * ev(2);
+    if (planar && std::abs(normal.dot(p)) >= config_.min_incidence_cos * p.norm()) normals[i] = normal.cast<float>();
+  }
+}
+
+}  // namespace edgepose::est
