@@ -34,6 +34,11 @@ target_link_libraries(edgepose PRIVATE edgepose::runtime edgepose::tunnel_sim)
 find_package(nlohmann_json 3 REQUIRED)  # --json lines at full precision
 target_sources(edgepose PRIVATE src/cmd_binpick.cpp)
 target_link_libraries(edgepose PRIVATE edgepose::est_bin_picking nlohmann_json::nlohmann_json)
+if(TARGET edgepose_binpick_sim)  # binpick render / train / locate: need OpenCV with imgcodecs
+  target_sources(edgepose PRIVATE src/cmd_binpick_render.cpp)
+  target_link_libraries(edgepose PRIVATE edgepose::binpick_sim)
+  target_compile_definitions(edgepose PRIVATE EDGEPOSE_HAVE_BINPICK_SIM=1)
+endif()
 target_compile_definitions(edgepose PRIVATE
   EDGEPOSE_VERSION="${PROJECT_VERSION}" EDGEPOSE_ARCH="${CMAKE_SYSTEM_PROCESSOR}"
   EDGEPOSE_BACKENDS="${built_backends}")

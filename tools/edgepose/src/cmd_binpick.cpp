@@ -202,14 +202,25 @@ int cmd_binpick_fit(int argc, char** argv) {
 
 }  // namespace
 
+#if defined(EDGEPOSE_HAVE_BINPICK_SIM)
+int cmd_binpick_render(int argc, char** argv);  // cmd_binpick_render.cpp
+#endif
+
 int cmd_binpick(int argc, char** argv) {
   if (argc < 3 || std::strcmp(argv[2], "--help") == 0 || std::strcmp(argv[2], "-h") == 0) {
     std::fprintf(argc < 3 ? stderr : stdout,
                  "usage: edgepose binpick <tool> [options]\n\ntools:\n"
-                 "  fit    OLS per pose axis with stepwise AIC selection from a feature table\n");
+                 "  fit     OLS per pose axis with stepwise AIC selection from a feature table\n"
+#if defined(EDGEPOSE_HAVE_BINPICK_SIM)
+                 "  render  a simulated cell's images of the block at known poses, with labels and K.yaml\n"
+#endif
+                 );
     return argc < 3 ? kExitUsage : kExitOk;
   }
   if (std::strcmp(argv[2], "fit") == 0) return cmd_binpick_fit(argc, argv);
+#if defined(EDGEPOSE_HAVE_BINPICK_SIM)
+  if (std::strcmp(argv[2], "render") == 0) return cmd_binpick_render(argc, argv);
+#endif
   std::fprintf(stderr, "edgepose binpick: unknown tool '%s' (edgepose binpick --help lists them)\n", argv[2]);
   return kExitUsage;
 }
