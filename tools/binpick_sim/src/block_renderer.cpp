@@ -240,97 +240,142 @@ std::array<Eigen::Vector2d, 8> project_block_corners(const SceneConfig& scene, c
   return px;
 }
 
-RgbImage render_block_image(const SceneConfig& s, const BlockPose* pose, std::uint64_t seed) {
-  const int w = s.camera.width;
-  const int h = s.camera.height;
-  const Scene scene(s, pose);
-  std::array<std::vector<float>, 3> plane;
-  for (auto& p : plane) p.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0.0f);
-  auto put = [&](int x, int y, const Eigen::Vector3d& c) {
-    const auto i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
-    for (int ch = 0; ch < 3; ++ch) plane[static_cast<std::size_t>(ch)][i] = static_cast<float>(c[ch]);
-  };
+namespace {
 
-  // 1. One sample per pixel at its centre (pixel (x, y) covers [x - 0.5, x + 0.5]).
+// Standard normal quantiles at (k + 0.5) / 65536 (bisection on Phi(x) = erfc(-x / sqrt 2) / 2):
+// one 64-bit hash then gives four Gaussian draws, fast and identical on every platform.
+const std::array<float, 65536>& normal_quantiles() {
+  static const auto table = [] {
+    std::array<float, 65536> t{};
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      const double p = (static_cast<double>(k) + 0.5) / 65536.0;
+      double lo = -6.0, hi = 6.0;
+      for (int i = 0; i < 48; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+      }
+      t[k] = static_cast<float>(0.5 * (lo + hi));
+    }
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace
+
+BlockRenderer::BlockRenderer(const SceneConfig& scene) : scene_(scene) {
+  const int w = scene.camera.width;
+  const int h = scene.camera.height;
+  const Scene empty(scene_, nullptr);
+  for (auto& p : floor_) p.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0.0f);
   std::uint8_t surface = 0;
   for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) put(x, y, scene.sample(x, y, surface));
+    for (int x = 0; x < w; ++x) {
+      const Eigen::Vector3d c = empty.sample(x, y, surface);
+      const auto i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
+      for (std::size_t ch = 0; ch < 3; ++ch) floor_[ch][i] = static_cast<float>(c[static_cast<Eigen::Index>(ch)]);
+    }
   }
-  // 2. Near the block: supersample every pixel whose 3 x 3 neighbourhood saw more than one
-  //    surface (an edge of the block, of a face or of the shadow): anti-aliased edges.
-  if (scene.has_block() && s.supersample > 1) {
+  for (auto& p : floor_) blur(p, w, h);
+  (void)normal_quantiles();
+}
+
+void BlockRenderer::blur(std::vector<float>& plane, int w, int h) const {
+  if (scene_.defocus_sigma_px > 0.0) gaussian_blur(plane, w, h, scene_.defocus_sigma_px);
+  if (scene_.motion_blur_px > 0.0) motion_blur(plane, w, h, scene_.motion_blur_px, scene_.motion_angle_deg);
+}
+
+RgbImage BlockRenderer::render(const BlockPose* pose, std::uint64_t seed) const {
+  const SceneConfig& s = scene_;
+  const int w = s.camera.width;
+  const int h = s.camera.height;
+  std::array<std::vector<float>, 3> plane = floor_;  // the empty bin, already blurred
+  if (pose != nullptr) {
+    const Scene scene(s, pose);
+    // The block and its shadow change pixels in `extent`; the blur spreads them by `m` more, and
+    // reads `m` beyond that: render the doubly grown region, blur it, keep the singly grown one.
     int u0 = 0, v0 = 0, u1 = 0, v1 = 0;
     scene.block_extent(u0, v0, u1, v1);
-    const int bw = u1 - u0 + 1;
-    const int bh = v1 - v0 + 1;
-    std::vector<std::uint8_t> ids(static_cast<std::size_t>(bw) * static_cast<std::size_t>(bh));
-    for (int y = v0; y <= v1; ++y) {
-      for (int x = u0; x <= u1; ++x) {
-        scene.sample(x, y, ids[static_cast<std::size_t>((y - v0) * bw + (x - u0))]);
-      }
+    const int m = static_cast<int>(std::ceil(3.0 * s.defocus_sigma_px + s.motion_blur_px)) + 2;
+    const int ru0 = std::max(0, u0 - 2 * m), rv0 = std::max(0, v0 - 2 * m);
+    const int ru1 = std::min(w - 1, u1 + 2 * m), rv1 = std::min(h - 1, v1 + 2 * m);
+    const int rw = ru1 - ru0 + 1, rh = rv1 - rv0 + 1;
+    std::array<std::vector<float>, 3> local;
+    for (auto& p : local) p.assign(static_cast<std::size_t>(rw) * static_cast<std::size_t>(rh), 0.0f);
+    std::vector<std::uint8_t> ids(static_cast<std::size_t>(rw) * static_cast<std::size_t>(rh));
+    auto at = [&](int x, int y) { return static_cast<std::size_t>(y - rv0) * static_cast<std::size_t>(rw) + static_cast<std::size_t>(x - ru0); };
+    auto put = [&](int x, int y, const Eigen::Vector3d& c) {
+      for (std::size_t ch = 0; ch < 3; ++ch) local[ch][at(x, y)] = static_cast<float>(c[static_cast<Eigen::Index>(ch)]);
+    };
+    // 1. One sample per pixel at its centre (pixel (x, y) covers [x - 0.5, x + 0.5]).
+    for (int y = rv0; y <= rv1; ++y) {
+      for (int x = ru0; x <= ru1; ++x) put(x, y, scene.sample(x, y, ids[at(x, y)]));
     }
-    const int n = s.supersample;
-    for (int y = v0; y <= v1; ++y) {
-      for (int x = u0; x <= u1; ++x) {
-        const std::uint8_t id = ids[static_cast<std::size_t>((y - v0) * bw + (x - u0))];
+    // 2. Supersample every pixel whose 3 x 3 neighbourhood saw more than one surface (an edge
+    //    of the block, of a face or of the shadow): anti-aliased edges.
+    const int n = std::max(1, s.supersample);
+    std::uint8_t surface = 0;
+    for (int y = rv0; y <= rv1 && n > 1; ++y) {
+      for (int x = ru0; x <= ru1; ++x) {
+        const std::uint8_t id = ids[at(x, y)];
         bool edge = false;
         for (int dy = -1; dy <= 1 && !edge; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int yy = std::clamp(y + dy, v0, v1) - v0;
-            const int xx = std::clamp(x + dx, u0, u1) - u0;
-            if (ids[static_cast<std::size_t>(yy * bw + xx)] != id) {
-              edge = true;
-              break;
-            }
-          }
+          for (int dx = -1; dx <= 1 && !edge; ++dx) edge = ids[at(std::clamp(x + dx, ru0, ru1), std::clamp(y + dy, rv0, rv1))] != id;
         }
         if (!edge) continue;
         Eigen::Vector3d acc = Eigen::Vector3d::Zero();
         for (int j = 0; j < n; ++j) {
-          for (int i = 0; i < n; ++i) {
-            acc += scene.sample(x - 0.5 + (i + 0.5) / n, y - 0.5 + (j + 0.5) / n, surface);
-          }
+          for (int i = 0; i < n; ++i) acc += scene.sample(x - 0.5 + (i + 0.5) / n, y - 0.5 + (j + 0.5) / n, surface);
         }
         put(x, y, acc / (n * n));
       }
     }
+    // 3. Optics (defocus, then motion) on the region, pasted back inside its blur margin.
+    for (auto& p : local) blur(p, rw, rh);
+    const int ku0 = std::max(0, u0 - m), kv0 = std::max(0, v0 - m);
+    const int ku1 = std::min(w - 1, u1 + m), kv1 = std::min(h - 1, v1 + m);
+    const int kx0 = ru0 == 0 ? 0 : ku0, ky0 = rv0 == 0 ? 0 : kv0;  // at the image border the
+    const int kx1 = ru1 == w - 1 ? w - 1 : ku1, ky1 = rv1 == h - 1 ? h - 1 : kv1;  // region's clamp is the image's
+    for (std::size_t ch = 0; ch < 3; ++ch) {
+      for (int y = ky0; y <= ky1; ++y) {
+        for (int x = kx0; x <= kx1; ++x) {
+          plane[ch][static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = local[ch][at(x, y)];
+        }
+      }
+    }
   }
-  // 3. Optics: defocus, then motion.
-  for (auto& p : plane) {
-    if (s.defocus_sigma_px > 0.0) gaussian_blur(p, w, h, s.defocus_sigma_px);
-    if (s.motion_blur_px > 0.0) motion_blur(p, w, h, s.motion_blur_px, s.motion_angle_deg);
-  }
-  // 4. Sensor: gain, Gaussian noise (Box-Muller, both outputs), 8-bit quantisation.
+  // 4. Sensor: gain, Gaussian noise (four draws per hash from the quantile table), 8 bits.
+  const std::array<float, 65536>& q = normal_quantiles();
   RgbImage img;
   img.width = w;
   img.height = h;
   img.rgb.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3);
+  const auto gain = static_cast<float>(255.0 * s.exposure);
+  const auto sigma = static_cast<float>(s.noise_sigma_dn);
   for (int y = 0; y < h; ++y) {
     std::uint64_t counter = hash_keys(seed, kNoiseStream, static_cast<std::uint64_t>(y));
-    double spare = 0.0;
-    bool have_spare = false;
-    auto normal = [&]() {
-      if (have_spare) {
-        have_spare = false;
-        return spare;
-      }
-      const double u1 = 1.0 - unit_from_hash(mix64(counter++));
-      const double u2 = unit_from_hash(mix64(counter++));
-      const double r = std::sqrt(-2.0 * std::log(u1));
-      spare = r * std::sin(2.0 * kPi * u2);
-      have_spare = true;
-      return r * std::cos(2.0 * kPi * u2);
-    };
+    std::uint64_t bits = 0;
+    int left = 0;
     for (int x = 0; x < w; ++x) {
       const auto i = static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x);
       for (std::size_t ch = 0; ch < 3; ++ch) {
-        double dn = 255.0 * s.exposure * plane[ch][i];
-        if (s.noise_sigma_dn > 0.0) dn += s.noise_sigma_dn * normal();
+        if (left == 0) {
+          bits = mix64(counter++);
+          left = 4;
+        }
+        const float z = q[static_cast<std::size_t>(bits & 0xFFFFU)];
+        bits >>= 16U;
+        --left;
+        const float dn = gain * plane[ch][i] + sigma * z;
         img.rgb[i * 3 + ch] = static_cast<std::uint8_t>(std::clamp(std::lround(dn), 0L, 255L));
       }
     }
   }
   return img;
+}
+
+RgbImage render_block_image(const SceneConfig& scene, const BlockPose* pose, std::uint64_t seed) {
+  return BlockRenderer(scene).render(pose, seed);
 }
 
 }  // namespace edgepose::binpick_sim

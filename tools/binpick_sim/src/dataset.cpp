@@ -82,11 +82,12 @@ core::Status write_dataset(const std::string& dir, const SceneConfig& scene, con
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   const std::size_t total = poses.size() + (with_empty_image ? 1 : 0);
+  const BlockRenderer renderer(scene);
   auto worker = [&]() {
     for (std::size_t i = next++; i < total && !failed; i = next++) {
       const BlockPose* pose = i < poses.size() ? &poses[i] : nullptr;
       const std::string name = pose ? image_name(i) : std::string("empty.png");
-      const RgbImage img = render_block_image(scene, pose, tunnel_sim::hash_keys(seed, i));
+      const RgbImage img = renderer.render(pose, tunnel_sim::hash_keys(seed, i));
       if (!write_png(dir + "/" + name, img)) failed = true;
     }
   };

@@ -40,8 +40,26 @@ struct RgbImage {
   std::vector<std::uint8_t> rgb;
 };
 
-/// Renders the block at `pose` (nullptr: no block, the empty bin). Deterministic: the same
-/// config, pose and seed give the same bytes on every platform (own hash-based random numbers).
+/// Renders images of one scene. The empty bin (lit, textured, blurred) is rendered once at
+/// construction; each image re-renders only the block's region and adds fresh noise.
+/// render() is const and may run on several threads at once.
+class BlockRenderer {
+ public:
+  explicit BlockRenderer(const SceneConfig& scene);  ///< keeps a copy of `scene`
+
+  /// The block at `pose` (nullptr: no block, the empty bin). Deterministic: the same config,
+  /// pose and seed give the same bytes on every platform (own hash-based random numbers).
+  RgbImage render(const BlockPose* pose, std::uint64_t seed) const;
+  const SceneConfig& scene() const noexcept { return scene_; }
+
+ private:
+  void blur(std::vector<float>& plane, int w, int h) const;
+
+  SceneConfig scene_;
+  std::array<std::vector<float>, 3> floor_;  ///< linear radiance of the empty bin, blurred
+};
+
+/// One-off convenience: BlockRenderer(scene).render(pose, seed).
 RgbImage render_block_image(const SceneConfig& scene, const BlockPose* pose, std::uint64_t seed);
 
 /// Pixels of the eight block corners (for tests and the PnP ground truth).
