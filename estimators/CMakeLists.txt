@@ -23,4 +23,9 @@ edgepose_estimator(bin_picking bin_picking
   SOURCES distributions.cpp ols.cpp stepwise_aic.cpp feature_table.cpp linear_pose_model.cpp
   DEPS Eigen3::Eigen)
 target_link_libraries(edgepose_est_bin_picking PRIVATE nlohmann_json::nlohmann_json)
+# The block's image variables (segmentation, sides, corners): OpenCV core + imgproc.
+if(TARGET edgepose_dep::opencv)
+  edgepose_estimator(bin_picking_vision bin_picking SOURCES block_features.cpp
+    DEPS edgepose::est_bin_picking edgepose_dep::opencv)
+endif()
 add_subdirectory(grasp/planar_target)

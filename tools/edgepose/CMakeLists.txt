@@ -38,6 +38,11 @@ if(TARGET edgepose_binpick_sim)  # binpick render / train / locate: need OpenCV 
   target_sources(edgepose PRIVATE src/cmd_binpick_render.cpp)
   target_link_libraries(edgepose PRIVATE edgepose::binpick_sim)
   target_compile_definitions(edgepose PRIVATE EDGEPOSE_HAVE_BINPICK_SIM=1)
+  if(TARGET edgepose_est_bin_picking_vision)
+    target_sources(edgepose PRIVATE src/cmd_binpick_locate.cpp)
+    target_link_libraries(edgepose PRIVATE edgepose::est_bin_picking_vision)
+    target_compile_definitions(edgepose PRIVATE EDGEPOSE_HAVE_BINPICK_VISION=1)
+  endif()
 endif()
 target_compile_definitions(edgepose PRIVATE
   EDGEPOSE_VERSION="${PROJECT_VERSION}" EDGEPOSE_ARCH="${CMAKE_SYSTEM_PROCESSOR}"
