@@ -2,6 +2,7 @@
 #include "edgepose/est/lidar_odometry/lidar_odometry.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 
 namespace edgepose::est {
@@ -12,6 +13,10 @@ constexpr double kDegenerateVariance = 1e6;
 constexpr std::size_t kMinCorrespondences = 50;
 // More rotation than this between prediction and result in one sweep is a failed registration.
 constexpr double kMaxRotationJumpRad = 0.2;
+// A measured motion that moves the sweep's end by more than this from the predicted one is
+// deskewed again (1 cm, 0.05 deg per sweep).
+constexpr double kRedeskewM = 0.01;
+constexpr double kRedeskewRad = 0.05 * 3.14159265358979323846 / 180.0;
 
 void reserve_all(std::vector<Eigen::Vector3d>& v, std::size_t n) { v.reserve(n); }
 }  // namespace
@@ -25,10 +30,13 @@ LidarOdometry::LidarOdometry(const Config& config, const Capacity& capacity)
       threshold_({config.threshold.initial_threshold_m, config.threshold.min_motion_m, config.max_range_m,
                   config.threshold.max_threshold_m}) {
   reserve_all(ws_.points, capacity.max_points);
+  reserve_all(ws_.raw_points, capacity.max_points);
+  reserve_all(ws_.first_points, capacity.max_points);
+  ws_.raw_times.reserve(capacity.max_points);
+  ws_.first_times.reserve(capacity.max_points);
   reserve_all(ws_.map_points, capacity.max_points);
   reserve_all(ws_.icp_points, capacity.max_points);
   reserve_all(ws_.world_points, capacity.max_points);
-  ws_.times_s.reserve(capacity.max_points);
   ws_.normals.reserve(capacity.max_points);
   ws_.ranges.reserve(capacity.max_points);
   ws_.icp_index.reserve(capacity.max_points);
@@ -41,11 +49,12 @@ void LidarOdometry::reset() noexcept {
   pose_.setIdentity();
   last_delta_.setIdentity();
   first_ = true;
+  second_ = false;
 }
 
 std::size_t LidarOdometry::crop(const core::PointsView& sweep) noexcept {
-  ws_.points.clear();
-  ws_.times_s.clear();
+  ws_.raw_points.clear();
+  ws_.raw_times.clear();
   std::size_t dropped = 0;
   const double min_sq = config_.min_range_m * config_.min_range_m;
   const double max_sq = config_.max_range_m * config_.max_range_m;
@@ -55,17 +64,66 @@ std::size_t LidarOdometry::crop(const core::PointsView& sweep) noexcept {
     const double r2 = p.squaredNorm();
     if (!(r2 >= min_sq && r2 <= max_sq)) continue;  // also drops NaN
     if (box && (p.array() > config_.self_box_min_m.array()).all() && (p.array() < config_.self_box_max_m.array()).all()) continue;
-    if (ws_.points.size() == capacity_.max_points) {
+    if (ws_.raw_points.size() == capacity_.max_points) {
       ++dropped;
       continue;
     }
-    ws_.points.push_back(p);
-    ws_.times_s.push_back(pt.t_rel_s);
+    ws_.raw_points.push_back(p);
+    ws_.raw_times.push_back(pt.t_rel_s);
   }
   if (!sweep.has(core::kFieldTime)) {
-    times_from_azimuth(ws_.points, config_.sweep_period_s, config_.spin, ws_.times_s);
+    times_from_azimuth(ws_.raw_points, config_.sweep_period_s, config_.spin, ws_.raw_times);
   }
   return dropped;
+}
+
+std::size_t LidarOdometry::prepare(std::span<const Eigen::Vector3d> points, std::span<const float> times_s,
+                                   const Vector6d& twist_per_s) noexcept {
+  ws_.points.assign(points.begin(), points.end());  // within capacity: no allocation
+  if (config_.deskew) deskew(ws_.points, times_s, twist_per_s);
+  // Two samples of the sweep (KISS-ICP Sec. III-B): a fine one for the map, a coarse one to register.
+  const std::size_t dropped = grid_.downsample(ws_.points, config_.map_sample_m, ws_.map_points).dropped;
+  if (config_.outlier_radius_m > 0) grid_.remove_isolated(ws_.map_points, config_.outlier_radius_m, config_.outlier_min_neighbours);
+  // Normals in the sensor frame from the fine sample; the coarse sample carries its points' own.
+  normals_.compute(ws_.map_points, ws_.normals);
+  grid_.select(ws_.map_points, config_.scan_sample_m, ws_.icp_index);
+  ws_.icp_points.clear();
+  ws_.icp_normals.clear();
+  for (const std::int32_t i : ws_.icp_index) {
+    ws_.icp_points.push_back(ws_.map_points[static_cast<std::size_t>(i)]);
+    ws_.icp_normals.push_back(ws_.normals[static_cast<std::size_t>(i)]);
+  }
+  return dropped;
+}
+
+std::size_t LidarOdometry::add_to_map(const Eigen::Isometry3d& pose) noexcept {
+  ws_.world_points.clear();
+  ws_.ranges.clear();
+  for (const Eigen::Vector3d& p : ws_.map_points) {
+    ws_.world_points.push_back(pose * p);
+    ws_.ranges.push_back(static_cast<float>(p.norm()));
+  }
+  const Eigen::Matrix3f R = pose.linear().cast<float>();
+  for (std::size_t i = 0; i < ws_.normals.size(); ++i) {
+    Eigen::Vector3f& n = ws_.normals[i];
+    if (!n.isZero(0)) {
+      n = R * n;
+      continue;
+    }
+    // Not a plane in this sweep alone: try the rings earlier sweeps left around it.
+    Eigen::Vector3d fitted;
+    const double radius = std::clamp(config_.normals.radius_per_range * static_cast<double>(ws_.ranges[i]),
+                                     config_.normals.min_radius_m, config_.normals.max_radius_m);
+    if (map_.fit_normal(ws_.world_points[i], std::min(radius, config_.voxel_m), fitted)) n = fitted.cast<float>();
+  }
+  const std::size_t dropped = map_.add(ws_.world_points, ws_.normals, ws_.ranges);
+  map_.evict_far_from(pose.translation());
+  return dropped;
+}
+
+IcpResult LidarOdometry::register_sweep(const Eigen::Isometry3d& initial, double threshold_m) const noexcept {
+  const double kernel_m = config_.kernel_scale_m > 0 ? config_.kernel_scale_m : threshold_m / 3.0;
+  return align(ws_.icp_points, map_, initial, threshold_m, kernel_m, config_.icp, ws_.icp_normals);
 }
 
 LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const std::optional<Prior>& prior) noexcept {
@@ -78,91 +136,95 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
   const double dt_s = (!first_ && stamp > last_stamp_ns_) ? static_cast<double>(stamp - last_stamp_ns_) * 1e-9
                                                           : config_.sweep_period_s;
   last_stamp_ns_ = stamp;
-  const Eigen::Isometry3d predicted_delta = prior ? prior->delta : last_delta_;
-  if (config_.deskew && !first_) {
-    deskew(ws_.points, ws_.times_s, se3_log(predicted_delta) / dt_s);
+
+  if (first_) {
+    // No motion is known yet: the sweep is mapped as measured and kept, to be deskewed and
+    // mapped again once the second sweep has given a velocity.
+    ws_.first_points.assign(ws_.raw_points.begin(), ws_.raw_points.end());
+    ws_.first_times.assign(ws_.raw_times.begin(), ws_.raw_times.end());
+    result.points_dropped += prepare(ws_.raw_points, ws_.raw_times, Vector6d::Zero());
+    result.points_used = ws_.icp_points.size();
+    result.converged = true;
+    pose_.setIdentity();
+    last_delta_.setIdentity();
+    result.points_dropped += add_to_map(pose_);
+    first_ = false;
+    second_ = true;
+    return result;
   }
 
-  // Two samples of the sweep (KISS-ICP Sec. III-B): a fine one for the map, a coarse one to register.
-  result.points_dropped += grid_.downsample(ws_.points, config_.map_sample_m, ws_.map_points).dropped;
-  if (config_.outlier_radius_m > 0) grid_.remove_isolated(ws_.map_points, config_.outlier_radius_m, config_.outlier_min_neighbours);
-  // Normals in the sensor frame from the fine sample; the coarse sample carries its points' own.
-  normals_.compute(ws_.map_points, ws_.normals);
-  grid_.select(ws_.map_points, config_.scan_sample_m, ws_.icp_index);
-  ws_.icp_points.clear();
-  ws_.icp_normals.clear();
-  for (const std::int32_t i : ws_.icp_index) {
-    ws_.icp_points.push_back(ws_.map_points[static_cast<std::size_t>(i)]);
-    ws_.icp_normals.push_back(ws_.normals[static_cast<std::size_t>(i)]);
-  }
+  const Eigen::Isometry3d predicted_delta = prior ? prior->delta : last_delta_;
+  const Vector6d predicted_twist = se3_log(predicted_delta) / dt_s;
+  result.points_dropped += prepare(ws_.raw_points, ws_.raw_times, predicted_twist);
   result.points_used = ws_.icp_points.size();
 
   const Eigen::Isometry3d predicted = pose_ * predicted_delta;
-  if (first_) {
-    result.T_world_lidar = pose_;
-    result.converged = true;
-  } else {
-    result.threshold_m = threshold_.threshold_m();
-    const double kernel_m = config_.kernel_scale_m > 0 ? config_.kernel_scale_m : result.threshold_m / 3.0;
-    const IcpResult icp = align(ws_.icp_points, map_, predicted, result.threshold_m, kernel_m, config_.icp, ws_.icp_normals);
-    result.T_world_lidar = icp.T_map_source;
-    result.converged = icp.converged;
-    result.iterations = icp.iterations;
-    result.correspondences = icp.correspondences;
-    result.rmse_m = icp.rmse_m;
-    result.H = icp.H;
-    result.degenerate_axes = degenerate_axes(icp.degeneracy, icp.T_map_source.rotation());
-    threshold_.update(predicted.inverse() * icp.T_map_source);
-
-    // Covariance rmse^2 H^-1 on the constrained subspace; degenerate directions get a huge variance.
-    Matrix6d info = Matrix6d::Zero();
-    for (int i = 0; i < 6; ++i) {
-      const Vector6d v = icp.degeneracy.eigenvectors.col(i);
-      const double lambda = icp.degeneracy.eigenvalues(i) * static_cast<double>(std::max<std::size_t>(icp.correspondences, 1));
-      const bool degenerate = i < icp.degeneracy.degenerate_count || lambda <= 0;
-      const double variance = degenerate ? kDegenerateVariance : std::max(result.rmse_m * result.rmse_m, 1e-6) / lambda;
-      info += variance * v * v.transpose();
-    }
-    result.covariance = info;
-    // A registration that lost its surfaces, or jumped beyond what the window allows, is not
-    // trusted: hold the prediction and say so, rather than feed a wrong pose into the map.
-    const Eigen::Isometry3d jump = predicted.inverse() * icp.T_map_source;
-    const Eigen::Isometry3d motion = pose_.inverse() * icp.T_map_source;  // since the last sweep
-    const bool implausible = !icp.T_map_source.matrix().allFinite() ||
-                             jump.translation().norm() > 2.0 * config_.threshold.max_threshold_m ||
-                             Eigen::AngleAxisd(jump.rotation()).angle() > kMaxRotationJumpRad ||
-                             motion.translation().norm() > config_.max_speed_m_s * dt_s ||
-                             Eigen::AngleAxisd(motion.rotation()).angle() > config_.max_rate_rad_s * dt_s;
-    if (icp.correspondences < kMinCorrespondences || implausible) {
-      result.status = core::PoseStatus::lost;
-      // Coast on the last trusted motion, bounded like a real vehicle's.
-      const bool sane_prediction = (pose_.inverse() * predicted).translation().norm() <= config_.max_speed_m_s * dt_s;
-      result.T_world_lidar = sane_prediction ? predicted : pose_;
-    } else if (result.degenerate_axes != 0) {
-      result.status = core::PoseStatus::degenerate;
+  result.threshold_m = threshold_.threshold_m();
+  IcpResult icp = register_sweep(predicted, result.threshold_m);
+  if (config_.deskew && icp.T_map_source.matrix().allFinite()) {
+    // Deskew again with the motion just measured when it differs from the predicted one
+    // (and on the second sweep, whose prediction knew nothing), then refine.
+    const Vector6d measured_twist = se3_log(pose_.inverse() * icp.T_map_source) / dt_s;
+    const Vector6d change = (measured_twist - predicted_twist) * config_.sweep_period_s;
+    if (second_ || change.head<3>().norm() > kRedeskewM || change.tail<3>().norm() > kRedeskewRad) {
+      if (second_) {
+        map_.clear();
+        prepare(ws_.first_points, ws_.first_times, measured_twist);
+        add_to_map(pose_);
+      }
+      prepare(ws_.raw_points, ws_.raw_times, measured_twist);
+      icp = register_sweep(icp.T_map_source, result.threshold_m);
     }
   }
+  second_ = false;
+  result.T_world_lidar = icp.T_map_source;
+  result.converged = icp.converged;
+  result.iterations = icp.iterations;
+  result.correspondences = icp.correspondences;
+  result.rmse_m = icp.rmse_m;
+  result.H = icp.H;
+  result.degenerate_axes = degenerate_axes(icp.degeneracy, icp.T_map_source.rotation());
+  result.degeneracy = icp.degeneracy;
+  threshold_.update(predicted.inverse() * icp.T_map_source);
 
-  // A lost sweep keeps the last trusted motion for the next prediction.
-  if (result.status != core::PoseStatus::lost) {
-    last_delta_ = first_ ? Eigen::Isometry3d::Identity() : pose_.inverse() * result.T_world_lidar;
+  // Covariance rmse^2 H^-1 on the constrained subspace; degenerate directions get a huge variance.
+  Matrix6d info = Matrix6d::Zero();
+  for (int i = 0; i < 6; ++i) {
+    const Vector6d v = icp.degeneracy.eigenvectors.col(i);
+    const double lambda = icp.degeneracy.eigenvalues(i) * static_cast<double>(std::max<std::size_t>(icp.correspondences, 1));
+    const bool degenerate = i < icp.degeneracy.degenerate_count || lambda <= 0;
+    const double variance = degenerate ? kDegenerateVariance : std::max(result.rmse_m * result.rmse_m, 1e-6) / lambda;
+    info += variance * v * v.transpose();
   }
+  result.covariance = info;
+  // A registration that lost its surfaces, or jumped beyond what the window allows, is not
+  // trusted: hold the prediction and say so, rather than feed a wrong pose into the map.
+  const Eigen::Isometry3d jump = predicted.inverse() * icp.T_map_source;
+  const Eigen::Isometry3d motion = pose_.inverse() * icp.T_map_source;  // since the last sweep
+  const bool implausible = !icp.T_map_source.matrix().allFinite() ||
+                           jump.translation().norm() > 2.0 * config_.threshold.max_threshold_m ||
+                           Eigen::AngleAxisd(jump.rotation()).angle() > kMaxRotationJumpRad ||
+                           motion.translation().norm() > config_.max_speed_m_s * dt_s ||
+                           Eigen::AngleAxisd(motion.rotation()).angle() > config_.max_rate_rad_s * dt_s;
+  if (icp.correspondences < kMinCorrespondences || implausible) {
+    result.status = core::PoseStatus::lost;
+    // Coast on the last trusted motion, bounded like a real vehicle's.
+    const bool sane_prediction = (pose_.inverse() * predicted).translation().norm() <= config_.max_speed_m_s * dt_s;
+    result.T_world_lidar = sane_prediction ? predicted : pose_;
+  } else if (result.degenerate_axes != 0) {
+    result.status = core::PoseStatus::degenerate;
+  }
+
   // Keep the rotation orthonormal: Isometry3d::inverse() transposes it, and the constant-velocity
   // product pose * (pose_prev^-1 * pose) doubles any skew each sweep.
   result.T_world_lidar.linear() = Eigen::Quaterniond(result.T_world_lidar.linear()).normalized().toRotationMatrix();
+  // A lost sweep keeps the last trusted motion for the next prediction.
+  if (result.status != core::PoseStatus::lost) last_delta_ = pose_.inverse() * result.T_world_lidar;
   pose_ = result.T_world_lidar;
-  first_ = false;
 
   // The map takes the fine sample, in world coordinates.
   if (config_.mode == Mode::frame_to_frame) map_.clear();
-  ws_.world_points.clear();
-  for (const Eigen::Vector3d& p : ws_.map_points) ws_.world_points.push_back(pose_ * p);
-  const Eigen::Matrix3f R = pose_.linear().cast<float>();
-  for (Eigen::Vector3f& n : ws_.normals) n = R * n;
-  ws_.ranges.clear();
-  for (const Eigen::Vector3d& p : ws_.map_points) ws_.ranges.push_back(static_cast<float>(p.norm()));
-  result.points_dropped += map_.add(ws_.world_points, ws_.normals, ws_.ranges);
-  map_.evict_far_from(pose_.translation());
+  result.points_dropped += add_to_map(pose_);
   return result;
 }
 

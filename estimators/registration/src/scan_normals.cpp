@@ -14,6 +14,14 @@ constexpr double kPlanarRatio = 0.1;
 constexpr double kMinSpreadRatio = 0.05;
 }  // namespace
 
+bool plane_normal(const Eigen::Matrix3d& cov, Eigen::Vector3d& normal) noexcept {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov);
+  const Eigen::Vector3d ev = eig.eigenvalues().cwiseMax(0.0);  // ascending
+  normal = eig.eigenvectors().col(0);
+  return ev(0) < kPlanarRatio * ev(1) && ev(1) > kMinSpreadRatio * ev(2);
+}
+
 ScanNormals::ScanNormals(const Config& config, std::size_t max_points)
     : config_(config),
       cell_m_(config.max_radius_m / 2.0),  // a +-2 cell search covers the largest radius
@@ -53,7 +61,6 @@ void ScanNormals::compute(std::span<const Eigen::Vector3d> points, std::vector<E
     order_[static_cast<std::size_t>(cell_start_[c] + cell_fill_[c]++)] = static_cast<std::int32_t>(i);
   }
 
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d& p = points[i];
     const double radius = std::clamp(config_.radius_per_range * p.norm(), config_.min_radius_m, config_.max_radius_m);
@@ -82,11 +89,11 @@ void ScanNormals::compute(std::span<const Eigen::Vector3d> points, std::vector<E
     }
     if (count < config_.min_points) continue;
     const Eigen::Vector3d mean = sum / count;
-    eig.computeDirect((sum_sq - count * mean * mean.transpose()) / (count - 1));
-    const Eigen::Vector3d ev = eig.eigenvalues().cwiseMax(0.0);  // ascending
-    const Eigen::Vector3d normal = eig.eigenvectors().col(0);
-    const bool planar = ev(0) < kPlanarRatio * ev(1) && ev(1) > kMinSpreadRatio * ev(2);
-    if (planar && std::abs(normal.dot(p)) >= config_.min_incidence_cos * p.norm()) normals[i] = normal.cast<float>();
+    Eigen::Vector3d normal;
+    if (plane_normal((sum_sq - count * mean * mean.transpose()) / (count - 1), normal) &&
+        std::abs(normal.dot(p)) >= config_.min_incidence_cos * p.norm()) {
+      normals[i] = normal.cast<float>();
+    }
   }
 }
 

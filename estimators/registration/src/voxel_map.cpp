@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "edgepose/est/registration/voxel_map.hpp"
 
+#include "edgepose/est/registration/scan_normals.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -148,6 +150,34 @@ bool VoxelMap::nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbou
   }
   out.distance_sq = best;
   return found;
+}
+
+bool VoxelMap::fit_normal(const Eigen::Vector3d& q, double radius_m, Eigen::Vector3d& normal) const noexcept {
+  const double radius_sq = radius_m * radius_m;
+  const VoxelKey center = voxel_of(q, inv_voxel_);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
+  int n = 0;
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        const std::int32_t slot = index_.find(center + VoxelKey(dx, dy, dz));
+        if (slot == VoxelHashIndex::kNone) continue;
+        const Record& r = records_[static_cast<std::size_t>(slot)];
+        const Eigen::Vector3d* pts = points_of(static_cast<std::size_t>(slot));
+        for (int i = 0; i < r.count; ++i) {
+          const Eigen::Vector3d d = pts[i] - q;
+          if (d.squaredNorm() > radius_sq) continue;
+          sum += d;
+          sum_sq.noalias() += d * d.transpose();
+          ++n;
+        }
+      }
+    }
+  }
+  if (n < kMinShapePoints) return false;
+  const Eigen::Vector3d mean = sum / n;
+  return plane_normal((sum_sq - n * mean * mean.transpose()) / (n - 1), normal);
 }
 
 const VoxelMap::Shape& VoxelMap::shape(std::int32_t voxel) const noexcept {

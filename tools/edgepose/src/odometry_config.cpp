@@ -43,6 +43,12 @@ void parse(const YAML::Node& root, est::LidarOdometry::Config& c) {
   c.voxel_m = f.number("voxel_m", 0.01, 100, c.voxel_m);
   c.max_points_per_voxel = static_cast<int>(f.count("max_points_per_voxel", 1, 1000, static_cast<std::size_t>(c.max_points_per_voxel)));
   c.normal_radius_m = f.number("normal_radius_m", 0, 100, c.normal_radius_m);
+  c.kernel_scale_m = f.number("kernel_scale_m", 0, 10, c.kernel_scale_m);
+  c.normals.radius_per_range = f.number("normal_radius_per_range", 0, 1, c.normals.radius_per_range);
+  c.normals.min_radius_m = f.number("normal_min_radius_m", 0.01, 10, c.normals.min_radius_m);
+  c.normals.max_radius_m = f.number("normal_max_radius_m", 0.01, 10, c.normals.max_radius_m);
+  c.normals.min_incidence_cos = f.number("normal_min_incidence_cos", 0, 1, c.normals.min_incidence_cos);
+  c.icp.normal_agreement_cos = f.number("normal_agreement_cos", 0, 1, c.icp.normal_agreement_cos);
   c.map_sample_m = f.number("map_sample_m", 0.005, 100, c.map_sample_m);
   c.scan_sample_m = f.number("scan_sample_m", 0.005, 100, c.scan_sample_m);
   c.map_radius_m = f.number("map_radius_m", 1, 10000, c.map_radius_m);

@@ -79,6 +79,7 @@ class LidarOdometry {
     double rmse_m = 0;
     double threshold_m = 0;           ///< correspondence distance used
     std::uint8_t degenerate_axes = 0; ///< PoseMsg bits [tx ty tz rx ry rz], lidar frame
+    Degeneracy degeneracy;            ///< of the registration's constraint matrix (eigenvalues per correspondence)
     Matrix6d H = Matrix6d::Zero();
     Matrix6d covariance = Matrix6d::Zero();  ///< rmse^2 H^-1 on constrained directions; 1e6 on degenerate ones
     core::PoseStatus status = core::PoseStatus::ok;
@@ -99,8 +100,11 @@ class LidarOdometry {
  private:
   /// Scratch that lives as long as the estimator; the hot path only clear()s it.
   struct Workspace {
-    std::vector<Eigen::Vector3d> points;
-    std::vector<float> times_s;
+    std::vector<Eigen::Vector3d> raw_points;   // cropped, as measured
+    std::vector<float> raw_times;
+    std::vector<Eigen::Vector3d> first_points; // the first sweep, kept until a velocity is known
+    std::vector<float> first_times;
+    std::vector<Eigen::Vector3d> points;       // deskewed
     std::vector<Eigen::Vector3d> map_points;   // 0.5 voxel sample, added to the map
     std::vector<Eigen::Vector3d> icp_points;   // 1.5 voxel sample, registered
     std::vector<Eigen::Vector3d> world_points;
@@ -110,6 +114,11 @@ class LidarOdometry {
     std::vector<Eigen::Vector3f> icp_normals;  // their normals, sensor frame
   };
   std::size_t crop(const core::PointsView& sweep) noexcept;
+  /// Deskews `points` with the twist and fills the map and registration samples and normals.
+  std::size_t prepare(std::span<const Eigen::Vector3d> points, std::span<const float> times_s,
+                      const Vector6d& twist_per_s) noexcept;
+  std::size_t add_to_map(const Eigen::Isometry3d& pose) noexcept;
+  IcpResult register_sweep(const Eigen::Isometry3d& initial, double threshold_m) const noexcept;
 
   Config config_;
   Capacity capacity_;
@@ -122,6 +131,7 @@ class LidarOdometry {
   Eigen::Isometry3d last_delta_ = Eigen::Isometry3d::Identity();
   std::int64_t last_stamp_ns_ = 0;
   bool first_ = true;
+  bool second_ = false;
 };
 
 }  // namespace edgepose::est

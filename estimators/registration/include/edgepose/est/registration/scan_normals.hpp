@@ -12,6 +12,10 @@
 
 namespace edgepose::est {
 
+/// The normal of a neighbourhood with covariance `cov` if it is a plane spread in two
+/// directions (Pauly et al. 2002 surface variation): thin across, wide along both in-plane axes.
+bool plane_normal(const Eigen::Matrix3d& cov, Eigen::Vector3d& normal) noexcept;
+
 class ScanNormals {
  public:
   struct Config {

@@ -45,6 +45,11 @@ class VoxelMap {
   };
   bool nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbour& out) const noexcept;
 
+  /// The plane through the map points within `radius_m` (at most one voxel size) of q, when
+  /// they form one (plane_normal). Earlier sweeps' rings cross a surface one sweep sees as a
+  /// single ring (a floor at grazing incidence).
+  bool fit_normal(const Eigen::Vector3d& q, double radius_m, Eigen::Vector3d& normal) const noexcept;
+
   /// Plane and distribution around a voxel: of the points in it and its 26 neighbours within
   /// normal_radius_m (at most one voxel size) of its centroid. One voxel alone often holds a single lidar ring, a line
   /// that has no normal. Cached until the map next changes.
