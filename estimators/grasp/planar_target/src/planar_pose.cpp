@@ -46,7 +46,7 @@ core::Result<PlanarPoseResult> solve_planar_pose(const std::vector<cv::Point3f>&
       }
       return std::sqrt(sum / static_cast<double>(n));
     };
-    cv::Mat rvec, tvec;
+    cv::Mat rvec, tvec, other_rvec, other_tvec;
     double best_err = INFINITY;
     double other_err = INFINITY;
     for (int s = 0; s < solutions; ++s) {
@@ -75,11 +75,15 @@ core::Result<PlanarPoseResult> solve_planar_pose(const std::vector<cv::Point3f>&
       }
       if (e < best_err) {
         other_err = best_err;
+        other_rvec = rvec;
+        other_tvec = tvec;
         best_err = e;
         rvec = rv;
         tvec = tv;
       } else if (e < other_err) {
         other_err = e;
+        other_rvec = rv;
+        other_tvec = tv;
       }
     }
     (void)errs;
@@ -117,6 +121,14 @@ core::Result<PlanarPoseResult> solve_planar_pose(const std::vector<cv::Point3f>&
     out.covariance = sigma2 * ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity());
     out.T_cam_target.topLeftCorner<3, 3>() = R;
     out.T_cam_target.topRightCorner<3, 1>() = t;
+    if (std::isfinite(other_err) && !other_rvec.empty()) {
+      cv::Matx33d Ro;
+      cv::Rodrigues(other_rvec, Ro);
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 3; ++c) out.T_cam_target_other(r, c) = Ro(r, c);
+        out.T_cam_target_other(r, 3) = other_tvec.at<double>(r);
+      }
+    }
   } catch (const cv::Exception& e) {
     return core::fail(core::make_error(core::Errc::corrupt_data, kWhere, "OpenCV: %s", e.msg.c_str()));
   }

@@ -21,6 +21,9 @@ struct PlanarPoseResult {
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   double reproj_px = 0.0;        ///< RMS reprojection error after LM
   double other_reproj_px = 0.0;  ///< RMS error of IPPE's other solution after LM (inf: none)
+  /// IPPE's other solution after LM (valid when other_reproj_px is finite), so a caller with a
+  /// prior (a block lying on a known floor) can choose between two close explanations.
+  Eigen::Matrix4d T_cam_target_other = Eigen::Matrix4d::Identity();  ///< m
 };
 
 /// Object points lie on z = 0 (m), image points are pixels of the distorted image.
