@@ -24,3 +24,8 @@ edgepose_estimator(bin_picking bin_picking
   DEPS Eigen3::Eigen)
 target_link_libraries(edgepose_est_bin_picking PRIVATE nlohmann_json::nlohmann_json)
 add_subdirectory(grasp/planar_target)
+# Model-based bin picking (issue 5): top-face edges + IPPE/LM through planar_target's pose code.
+if(TARGET edgepose_est_planar_target)
+  edgepose_estimator(bin_picking_pnp bin_picking
+    SOURCES block_edges.cpp block_pose.cpp block_pose_frames.cpp DEPS edgepose::est_planar_target Eigen3::Eigen)
+endif()

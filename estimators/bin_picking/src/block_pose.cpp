@@ -1,0 +1,214 @@
+// SPDX-License-Identifier: Apache-2.0
+// The model-based block pose: top-face corners -> IPPE (both solutions) -> choice -> LM -> covariance.
+#include "edgepose/est/bin_picking/block_pose.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "edgepose/est/bin_picking/block_pose_frames.hpp"
+#include "edgepose/est/planar_target/planar_pose.hpp"
+
+namespace edgepose::est::binpick {
+
+namespace {
+constexpr const char* kWhere = "block_pose";
+constexpr double kDegPerRad = 57.29577951308232;
+
+struct Candidate {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  double err = INFINITY;
+  double tilt_deg = 180.0;
+  bool plausible = false;
+};
+
+// A top-face pose is plausible when the face is seen from its front (normal towards the camera)
+// and its normal is within max_tilt_deg of the floor's up direction (a block lying on the floor).
+void judge(Candidate& c, const BlockPoseConfig& cfg) {
+  const Eigen::Vector3d n = c.T.block<3, 1>(0, 2);
+  const Eigen::Vector3d t = c.T.block<3, 1>(0, 3);
+  const double cosang = std::clamp(n.dot(cfg.floor_up_cam.normalized()), -1.0, 1.0);
+  c.tilt_deg = std::acos(cosang) * kDegPerRad;
+  c.plausible = n.dot(-t) > 0.0 && c.tilt_deg <= cfg.max_tilt_deg;
+}
+}  // namespace
+
+const char* to_string(BlockMiss miss) noexcept {
+  switch (miss) {
+    case BlockMiss::none: return "none";
+    case BlockMiss::no_blob: return "no_blob";
+    case BlockMiss::no_edges: return "no_edges";
+    case BlockMiss::implausible: return "implausible";
+    case BlockMiss::reprojection: return "reprojection";
+  }
+  return "unknown";
+}
+
+BlockPoseEstimator::BlockPoseEstimator(const BlockPoseConfig& config, const planar_target::CameraIntrinsics& camera)
+    : config_(config), camera_(camera), edges_(config.edges, camera.width, camera.height) {
+  camera_.distortion = camera.distortion.clone();
+  grey_.create(camera_.height, camera_.width, CV_8UC1);
+  const auto hl = static_cast<float>(0.5 * config_.block.length_m);
+  const auto hw = static_cast<float>(0.5 * config_.block.width_m);
+  // TopFace's order (long side first, negative signed area in the image) is this order for a
+  // face-up block: x along the first side, then +y (checked by the unit tests' projections).
+  object_m_ = {{-hl, -hw, 0.0f}, {hl, -hw, 0.0f}, {hl, hw, 0.0f}, {-hl, hw, 0.0f}};
+  image_px_.resize(4);
+  projected_px_.resize(4);
+}
+
+void BlockPoseEstimator::project_top_face(const Eigen::Matrix4d& T, std::array<Eigen::Vector2d, 4>& corners) noexcept {
+  try {
+    cv::Matx33d R;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) R(r, c) = T(r, c);
+    }
+    cv::Matx31d rvec;
+    cv::Rodrigues(R, rvec);
+    const cv::Matx31d tvec(T(0, 3), T(1, 3), T(2, 3));
+    // allocation boundary: projectPoints allocates its Jacobian scratch inside OpenCV.
+    cv::projectPoints(object_m_, rvec, tvec, cv::Mat(camera_.K), camera_.distortion, projected_px_);
+    for (std::size_t i = 0; i < 4; ++i) corners[i] = Eigen::Vector2d(projected_px_[i].x, projected_px_[i].y);
+  } catch (const cv::Exception&) {
+    // Keep the corners given: the caller's refine() then searches around the previous estimate.
+  }
+}
+
+core::Result<bool> BlockPoseEstimator::solve(const TopFace& face, BlockPose& out) noexcept {
+  for (std::size_t i = 0; i < 4; ++i) {
+    image_px_[i] = cv::Point2f(static_cast<float>(face.corners_px[i].x()), static_cast<float>(face.corners_px[i].y()));
+  }
+  // allocation boundary: solve_planar_pose runs OpenCV's IPPE and LM (planar_pose.hpp).
+  auto solved = planar_target::solve_planar_pose(object_m_, image_px_, camera_);
+  if (!solved) return core::fail(solved.error());
+  std::array<Candidate, 2> c;
+  c[0].T = solved->T_cam_target;
+  c[0].err = solved->reproj_px;
+  if (std::isfinite(solved->other_reproj_px)) {
+    c[1].T = solved->T_cam_target_other;
+    c[1].err = solved->other_reproj_px;
+  }
+  judge(c[0], config_);
+  if (std::isfinite(c[1].err)) judge(c[1], config_);
+  // IPPE's planar ambiguity (Collins & Bartoli 2014, sec. 6): when the data explain both tilts
+  // about equally, the block lying on the floor decides; otherwise the better fit, if plausible.
+  std::size_t pick = 2;
+  bool by_prior = false;
+  const bool close = c[1].err < config_.ambiguity_ratio * std::max(c[0].err, 1e-3);
+  if (c[0].plausible && c[1].plausible && close) {
+    pick = c[1].tilt_deg < c[0].tilt_deg ? 1 : 0;
+    by_prior = true;
+  } else if (c[0].plausible) {
+    pick = 0;
+  } else if (c[1].plausible && close) {
+    pick = 1;
+    by_prior = true;
+  }
+  out.reproj_px = c[0].err;
+  out.other_reproj_px = c[1].err;
+  if (pick == 2) {
+    out.miss = BlockMiss::implausible;
+    out.tilt_deg = c[0].tilt_deg;
+    return false;
+  }
+  const Candidate& chosen = c[pick];
+  out.reproj_px = chosen.err;
+  out.other_reproj_px = c[1 - pick].err;
+  out.tilt_deg = chosen.tilt_deg;
+  out.chosen_by_prior = by_prior;
+  if (chosen.err > config_.max_reproj_px) {
+    out.miss = BlockMiss::reprojection;
+    return false;
+  }
+  T_cam_top_ = chosen.T;
+  // Covariance: planar_pose gives s2 (J^T J)^-1 with s2 = |r|^2 / (2n - 6) from 4 corners
+  // (2 dof: a poor noise estimate). Rescale it to the corners' noise predicted by the line fits:
+  // a TLS line through m points with residual sigma has, at its ends, variance 4 sigma^2 / m.
+  double corner_var = 0.0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    corner_var += 0.25 * 4.0 * face.line_sigma_px[k] * face.line_sigma_px[k] / std::max(1, face.line_points[k]);
+  }
+  corner_var = std::max(corner_var, config_.min_corner_sigma_px * config_.min_corner_sigma_px);
+  const double s2 = 2.0 * solved->reproj_px * solved->reproj_px;  // |r|^2 / (2*4 - 6), r over 4 corners
+  Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Constant(std::numeric_limits<double>::quiet_NaN());
+  if (s2 > 1e-300) cov = solved->covariance * (corner_var / s2);
+  // From the top face's frame to the block's (origin h below, on the floor): t_b = t - h R e_z,
+  // so d t_b = d t + h R [e_z]x d delta (right perturbation), the rotation perturbation unchanged.
+  const double h = config_.block.height_m;
+  Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();
+  shift(2, 3) = -h;
+  out.T_parent_block = T_cam_top_ * shift;
+  Eigen::Matrix3d ez_x;
+  ez_x << 0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0;
+  Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Identity();
+  J.topRightCorner<3, 3>() = h * T_cam_top_.topLeftCorner<3, 3>() * ez_x;
+  out.covariance = J * cov * J.transpose();
+  out.corners_px = face.corners_px;
+  return true;
+}
+
+core::Result<BlockPose> BlockPoseEstimator::locate(const cv::Mat& image) noexcept {
+  ++stats_.frames;
+  if ((image.type() != CV_8UC1 && image.type() != CV_8UC3) || image.cols != camera_.width || image.rows != camera_.height) {
+    ++stats_.rejected_inputs;
+    return core::fail(core::make_error(core::Errc::invalid_argument, kWhere,
+                                       "image is %dx%d (type %d), the camera file says %dx%d mono8 or bgr8", image.cols,
+                                       image.rows, image.type(), camera_.width, camera_.height));
+  }
+  const cv::Mat* grey = &image;
+  if (image.type() == CV_8UC3) {
+    try {
+      cv::cvtColor(image, grey_, cv::COLOR_BGR2GRAY);  // into the preallocated plane: no allocation
+    } catch (const cv::Exception& e) {
+      return core::fail(core::make_error(core::Errc::corrupt_data, kWhere, "OpenCV: %s", e.msg.c_str()));
+    }
+    grey = &grey_;
+  }
+  BlockPose out;
+  TopFace face;
+  auto seg = edges_.segment(*grey, face);
+  if (!seg) return core::fail(seg.error());
+  out.candidates = face.candidates;
+  auto finish_miss = [&](BlockMiss miss) {
+    out.found = false;
+    out.miss = miss;
+    out.status = core::PoseStatus::no_target;
+    out.covariance.setConstant(std::numeric_limits<double>::quiet_NaN());
+    ++stats_.misses;
+    return out;
+  };
+  if (!*seg) return finish_miss(BlockMiss::no_blob);
+  std::array<Eigen::Vector2d, 4> approx = face.corners_px;
+  if (!edges_.refine(*grey, approx, 0.0, face)) return finish_miss(BlockMiss::no_edges);
+  auto ok = solve(face, out);
+  if (!ok) return core::fail(ok.error());
+  if (!*ok) return finish_miss(out.miss);
+  // The wide pass takes the first edge met from the inside; re-search narrowly around the top
+  // face projected from the pose, which also straightens sides that caught a neighbouring edge.
+  for (int pass = 0; pass < config_.refine_passes; ++pass) {
+    project_top_face(T_cam_top_, approx);
+    TopFace narrow = face;
+    if (!edges_.refine(*grey, approx, config_.edges.refine_window_px, narrow)) break;
+    BlockPose trial = out;
+    auto again = solve(narrow, trial);
+    if (!again) return core::fail(again.error());
+    if (!*again) break;  // keep the previous pose (solve() only sets T_cam_top_ on success)
+    out = trial;
+    face = narrow;
+  }
+  out.T_parent_block = canonical_block_pose(out.T_parent_block, &out.covariance);
+  out.found = true;
+  out.miss = BlockMiss::none;
+  out.status = core::PoseStatus::ok;
+  out.quality = static_cast<float>(std::clamp(1.0 - out.reproj_px / config_.max_reproj_px, 0.0, 1.0));
+  if (out.chosen_by_prior) {
+    out.quality *= 0.5f;
+    ++stats_.chosen_by_prior;
+  }
+  ++stats_.found;
+  return out;
+}
+
+}  // namespace edgepose::est::binpick

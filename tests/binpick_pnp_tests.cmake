@@ -1,0 +1,17 @@
+# SPDX-License-Identifier: Apache-2.0
+# Model-based bin-picking pose tests (issue 5), included from tests/CMakeLists.txt when the
+# estimator is built (it needs OpenCV): analytic scenes (unit), fixed memory (alloc).
+if(NOT TARGET edgepose_est_bin_picking_pnp)
+  return()
+endif()
+edgepose_test(unit_binpick_pnp LABEL unit
+              SOURCES unit/binpick_pnp_test.cpp
+              DEPS edgepose::est_bin_picking_pnp edgepose_test_support)
+
+if(EDGEPOSE_BUILD_ALLOC_TESTS)
+  edgepose_test(alloc_binpick_pnp LABEL alloc SOURCES alloc/binpick_pnp_alloc_test.cpp $<TARGET_OBJECTS:edgepose_alloc_counter>
+                DEPS edgepose::est_bin_picking_pnp Eigen3::Eigen)
+  target_compile_definitions(alloc_binpick_pnp PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  target_include_directories(alloc_binpick_pnp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/alloc ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+  target_compile_options(alloc_binpick_pnp PRIVATE -UNDEBUG)
+endif()
