@@ -103,19 +103,54 @@ inline void paint_block(cv::Mat& img, const est::planar_target::CameraIntrinsics
   constexpr int kShift = 4;  // fillConvexPoly's fractional bits
   for (const Face& f : faces) {
     if (f.normal.dot(C - f.point) <= 0.0) continue;
-    std::array<cv::Point, 4> poly;
-    for (int k = 0; k < 4; ++k) {
-      const cv::Point2d p = px[static_cast<std::size_t>(f.idx[static_cast<std::size_t>(k)])];
-      // full-res pixel centre x -> canvas coordinate (x - roi.x + 0.5) * S - 0.5
-      const double cx = ((p.x - roi.x + 0.5) * S - 0.5) * (1 << kShift);
-      const double cy = ((p.y - roi.y + 0.5) * S - 0.5) * (1 << kShift);
-      poly[static_cast<std::size_t>(k)] = cv::Point(static_cast<int>(std::lround(cx)), static_cast<int>(std::lround(cy)));
+    // full-res pixel centre x -> canvas coordinate (x - roi.x + 0.5) * S - 0.5
+    std::array<Eigen::Vector2d, 4> q;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const cv::Point2d p = px[static_cast<std::size_t>(f.idx[k])];
+      q[k] = Eigen::Vector2d((p.x - roi.x + 0.5) * S - 0.5, (p.y - roi.y + 0.5) * S - 0.5);
     }
+    // fillConvexPoly fills every pixel its outline touches (a 10 x 10 square covers 11 x 11,
+    // checked): inset each edge by half a canvas pixel so the filled area is the polygon's.
+    Eigen::Vector2d centroid = 0.25 * (q[0] + q[1] + q[2] + q[3]);
+    std::array<Eigen::Vector3d, 4> lines;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const Eigen::Vector2d d = (q[(k + 1) % 4] - q[k]).normalized();
+      Eigen::Vector2d n(-d.y(), d.x());
+      if (n.dot(centroid - q[k]) < 0) n = -n;  // inward
+      const Eigen::Vector2d a = q[k] + 0.5 * n;
+      lines[k] = Eigen::Vector3d(n.x(), n.y(), -n.dot(a));
+    }
+    std::array<cv::Point, 4> poly;
+    bool degenerate = false;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const Eigen::Vector3d x = lines[(k + 3) % 4].cross(lines[k]);
+      if (std::abs(x.z()) < 1e-12) {
+        degenerate = true;  // a face seen edge-on
+        break;
+      }
+      poly[k] = cv::Point(static_cast<int>(std::lround(x.x() / x.z() * (1 << kShift))),
+                          static_cast<int>(std::lround(x.y() / x.z() * (1 << kShift))));
+    }
+    if (degenerate) continue;
     cv::fillConvexPoly(canvas, poly.data(), 4, cv::Scalar(f.grey), cv::LINE_8, kShift);
   }
   cv::Mat back;
   cv::resize(canvas, back, roi.size(), 0, 0, cv::INTER_AREA);
   back.copyTo(img(roi));
+}
+
+/// True when all eight corners of the block project at least margin_px inside the image.
+inline bool in_view(const est::planar_target::CameraIntrinsics& cam, const Eigen::Matrix4d& T_cam_block, double margin_px,
+                    double L = 0.144, double W = 0.020, double H = 0.0065) {
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d X((i & 1) ? L / 2 : -L / 2, (i & 2) ? W / 2 : -W / 2, (i & 4) ? H : 0.0);
+    const Eigen::Vector3d p = T_cam_block.topLeftCorner<3, 3>() * X + T_cam_block.topRightCorner<3, 1>();
+    if (p.z() <= 0) return false;
+    const double u = cam.K(0, 0) * p.x() / p.z() + cam.K(0, 2);
+    const double v = cam.K(1, 1) * p.y() / p.z() + cam.K(1, 2);
+    if (u < margin_px || v < margin_px || u > cam.width - 1 - margin_px || v > cam.height - 1 - margin_px) return false;
+  }
+  return true;
 }
 
 /// Floor, blocks, blur, noise.

@@ -91,8 +91,11 @@ TEST(BinpickPnpAccuracy, RandomPosesOnTheFloorMeetTheIssueTargets) {
   int within_5sigma = 0;
   cv::setNumThreads(1);
   for (int i = 0; i < 40; ++i) {
-    const Eigen::Matrix4d T_cam_floor = camera_over_floor(uh(rng), utilt(rng));
-    const Eigen::Matrix4d truth = block_on_floor(T_cam_floor, ux(rng), uy(rng), uyaw(rng));
+    Eigen::Matrix4d truth;
+    do {  // a pose of the block wholly in view (20 px margin)
+      const Eigen::Matrix4d T_cam_floor = camera_over_floor(uh(rng), utilt(rng));
+      truth = block_on_floor(T_cam_floor, ux(rng), uy(rng), uyaw(rng));
+    } while (!in_view(cam, truth, 20.0));
     const cv::Mat img = render(cam, {truth}, Shading{}, 100 + i);
     const auto t0 = std::chrono::steady_clock::now();
     auto r = est.locate(img);
