@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -76,6 +78,66 @@ void BlockPoseEstimator::project_top_face(const Eigen::Matrix4d& T, std::array<E
   }
 }
 
+// Gauss-Newton on the top-face pose T = (R, t) (right perturbation, PoseMsg's [t, delta]):
+// the corners' reprojection residuals over sigma_c, plus, when tilt_prior_sigma_deg > 0, the
+// floor prior: the top face's normal R e_z equals floor_up_cam, as the two first components of
+// v = R^T up (zero when aligned) over sin(sigma). A MAP estimate; without the prior, plain
+// least squares. Returns the cost; J^T J (information) in `info`.
+double BlockPoseEstimator::refine_pose(const std::array<Eigen::Vector2d, 4>& corners, double sigma_c,
+                                       Eigen::Matrix4d& T, Eigen::Matrix<double, 6, 6>& info, double& rms_px) const noexcept {
+  const double fx = camera_.K(0, 0), fy = camera_.K(1, 1), cx = camera_.K(0, 2), cy = camera_.K(1, 2);
+  const Eigen::Vector3d up = config_.floor_up_cam.normalized();
+  const double prior_w = config_.tilt_prior_sigma_deg > 0.0 ? 1.0 / std::sin(config_.tilt_prior_sigma_deg / kDegPerRad) : 0.0;
+  double cost = 0.0;
+  for (int iter = 0; iter < 12; ++iter) {
+    Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+    const Eigen::Vector3d t = T.topRightCorner<3, 1>();
+    Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+    cost = 0.0;
+    double sse_px = 0.0;
+    for (std::size_t i = 0; i < 4; ++i) {
+      const Eigen::Vector3d X(object_m_[i].x, object_m_[i].y, 0.0);
+      const Eigen::Vector3d p = R * X + t;
+      const Eigen::Vector2d r((fx * p.x() / p.z() + cx - corners[i].x()), (fy * p.y() / p.z() + cy - corners[i].y()));
+      sse_px += r.squaredNorm();
+      Eigen::Matrix<double, 2, 3> Jp;
+      Jp << fx / p.z(), 0.0, -fx * p.x() / (p.z() * p.z()), 0.0, fy / p.z(), -fy * p.y() / (p.z() * p.z());
+      Eigen::Matrix3d Xx;
+      Xx << 0.0, -X.z(), X.y(), X.z(), 0.0, -X.x(), -X.y(), X.x(), 0.0;
+      Eigen::Matrix<double, 2, 6> J;
+      J.leftCols<3>() = Jp / sigma_c;
+      J.rightCols<3>() = -Jp * R * Xx / sigma_c;
+      const Eigen::Vector2d rw = r / sigma_c;
+      H.noalias() += J.transpose() * J;
+      g.noalias() += J.transpose() * rw;
+      cost += rw.squaredNorm();
+    }
+    if (prior_w > 0.0) {
+      const Eigen::Vector3d v = R.transpose() * up;  // (R exp d)^T up = (I - [d]x) v = v + [v]x d
+      Eigen::Matrix3d vx;
+      vx << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+      Eigen::Matrix<double, 2, 6> J = Eigen::Matrix<double, 2, 6>::Zero();
+      J.rightCols<3>() = prior_w * vx.topRows<2>();
+      const Eigen::Vector2d rw = prior_w * v.head<2>();
+      H.noalias() += J.transpose() * J;
+      g.noalias() += J.transpose() * rw;
+      cost += rw.squaredNorm();
+    }
+    info = H;
+    rms_px = std::sqrt(sse_px / 4.0);
+    const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(H + 1e-9 * Eigen::Matrix<double, 6, 6>::Identity());
+    const Eigen::Matrix<double, 6, 1> step = -ldlt.solve(g);
+    if (!step.allFinite()) break;
+    T.topRightCorner<3, 1>() += step.head<3>();
+    const Eigen::Vector3d d = step.tail<3>();
+    if (d.norm() > 0.0) R = R * Eigen::AngleAxisd(d.norm(), d.normalized()).toRotationMatrix();
+    T.topLeftCorner<3, 3>() = R;
+    if (step.head<3>().norm() < 1e-9 && d.norm() < 1e-9) break;
+  }
+  return cost;
+}
+
 core::Result<bool> BlockPoseEstimator::solve(const TopFace& face, BlockPose& out) noexcept {
   for (std::size_t i = 0; i < 4; ++i) {
     image_px_[i] = cv::Point2f(static_cast<float>(face.corners_px[i].x()), static_cast<float>(face.corners_px[i].y()));
@@ -83,57 +145,66 @@ core::Result<bool> BlockPoseEstimator::solve(const TopFace& face, BlockPose& out
   // allocation boundary: solve_planar_pose runs OpenCV's IPPE and LM (planar_pose.hpp).
   auto solved = planar_target::solve_planar_pose(object_m_, image_px_, camera_);
   if (!solved) return core::fail(solved.error());
+  // The corners in an ideal pinhole image (the line intersections were found in the distorted one).
+  std::array<Eigen::Vector2d, 4> ideal = face.corners_px;
+  if (cv::countNonZero(camera_.distortion) > 0) {
+    try {
+      // allocation boundary: undistortPoints allocates inside OpenCV.
+      cv::undistortPoints(image_px_, projected_px_, cv::Mat(camera_.K), camera_.distortion, cv::noArray(), cv::Mat(camera_.K));
+      for (std::size_t i = 0; i < 4; ++i) ideal[i] = Eigen::Vector2d(projected_px_[i].x, projected_px_[i].y);
+    } catch (const cv::Exception& e) {
+      return core::fail(core::make_error(core::Errc::corrupt_data, kWhere, "OpenCV: %s", e.msg.c_str()));
+    }
+  }
+  // Corner noise from the line fits: a TLS line through m points with residual sigma has, at
+  // its ends, variance 4 sigma^2 / m; a corner takes the mean over the four lines.
+  double corner_var = 0.0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    corner_var += 0.25 * 4.0 * face.line_sigma_px[k] * face.line_sigma_px[k] / std::max(1, face.line_points[k]);
+  }
+  const double sigma_c = std::sqrt(std::max(corner_var, config_.min_corner_sigma_px * config_.min_corner_sigma_px));
   std::array<Candidate, 2> c;
-  c[0].T = solved->T_cam_target;
-  c[0].err = solved->reproj_px;
-  if (std::isfinite(solved->other_reproj_px)) {
-    c[1].T = solved->T_cam_target_other;
-    c[1].err = solved->other_reproj_px;
+  std::array<double, 2> cost = {INFINITY, INFINITY};
+  std::array<Eigen::Matrix<double, 6, 6>, 2> info;
+  const int n_cand = std::isfinite(solved->other_reproj_px) ? 2 : 1;
+  for (int k = 0; k < n_cand; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    c[i].T = k == 0 ? solved->T_cam_target : solved->T_cam_target_other;
+    cost[i] = refine_pose(ideal, sigma_c, c[i].T, info[i], c[i].err);
+    judge(c[i], config_);
   }
-  judge(c[0], config_);
-  if (std::isfinite(c[1].err)) judge(c[1], config_);
-  // IPPE's planar ambiguity (Collins & Bartoli 2014, sec. 6): when the data explain both tilts
-  // about equally, the block lying on the floor decides; otherwise the better fit, if plausible.
+  // IPPE's planar ambiguity (Collins & Bartoli 2014, sec. 6): both starts are refined; the lower
+  // MAP cost wins among the plausible ones (facing the camera, within max_tilt_deg). Without the
+  // prior term, two fits within ambiguity_ratio are decided by the smaller tilt.
   std::size_t pick = 2;
-  bool by_prior = false;
-  const bool close = c[1].err < config_.ambiguity_ratio * std::max(c[0].err, 1e-3);
-  if (c[0].plausible && c[1].plausible && close) {
-    pick = c[1].tilt_deg < c[0].tilt_deg ? 1 : 0;
-    by_prior = true;
-  } else if (c[0].plausible) {
-    pick = 0;
-  } else if (c[1].plausible && close) {
-    pick = 1;
-    by_prior = true;
+  for (std::size_t k = 0; k < 2; ++k) {
+    if (c[k].plausible && (pick == 2 || cost[k] < cost[pick])) pick = k;
   }
-  out.reproj_px = c[0].err;
-  out.other_reproj_px = c[1].err;
+  if (config_.tilt_prior_sigma_deg <= 0.0 && c[0].plausible && c[1].plausible &&
+      std::max(c[0].err, c[1].err) < config_.ambiguity_ratio * std::max(std::min(c[0].err, c[1].err), 1e-3)) {
+    pick = c[1].tilt_deg < c[0].tilt_deg ? 1 : 0;
+  }
   if (pick == 2) {
     out.miss = BlockMiss::implausible;
+    out.reproj_px = c[0].err;
+    out.other_reproj_px = c[1].err;
     out.tilt_deg = c[0].tilt_deg;
     return false;
   }
   const Candidate& chosen = c[pick];
+  const Candidate& other = c[1 - pick];
   out.reproj_px = chosen.err;
-  out.other_reproj_px = c[1 - pick].err;
+  out.other_reproj_px = other.err;
   out.tilt_deg = chosen.tilt_deg;
-  out.chosen_by_prior = by_prior;
+  // The prior decided when the other solution fits the corners about as well.
+  out.chosen_by_prior = other.plausible && other.err < config_.ambiguity_ratio * std::max(chosen.err, 1e-3);
   if (chosen.err > config_.max_reproj_px) {
     out.miss = BlockMiss::reprojection;
     return false;
   }
   T_cam_top_ = chosen.T;
-  // Covariance: planar_pose gives s2 (J^T J)^-1 with s2 = |r|^2 / (2n - 6) from 4 corners
-  // (2 dof: a poor noise estimate). Rescale it to the corners' noise predicted by the line fits:
-  // a TLS line through m points with residual sigma has, at its ends, variance 4 sigma^2 / m.
-  double corner_var = 0.0;
-  for (std::size_t k = 0; k < 4; ++k) {
-    corner_var += 0.25 * 4.0 * face.line_sigma_px[k] * face.line_sigma_px[k] / std::max(1, face.line_points[k]);
-  }
-  corner_var = std::max(corner_var, config_.min_corner_sigma_px * config_.min_corner_sigma_px);
-  const double s2 = 2.0 * solved->reproj_px * solved->reproj_px;  // |r|^2 / (2*4 - 6), r over 4 corners
-  Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Constant(std::numeric_limits<double>::quiet_NaN());
-  if (s2 > 1e-300) cov = solved->covariance * (corner_var / s2);
+  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(info[pick]);
+  const Eigen::Matrix<double, 6, 6> cov = ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity());
   // From the top face's frame to the block's (origin h below, on the floor): t_b = t - h R e_z,
   // so d t_b = d t + h R [e_z]x d delta (right perturbation), the rotation perturbation unchanged.
   const double h = config_.block.height_m;

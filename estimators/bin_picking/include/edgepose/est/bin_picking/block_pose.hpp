@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 /// BlockPoseEstimator: the model-based bin-picking pose: the block's top face (BlockEdges),
-/// IPPE's two solutions for the known top-face rectangle (planar_target's PlanarPose) with the
-/// ambiguity resolved by reprojection error and a floor prior, LM refinement after a narrow
+/// IPPE's two solutions for the known top-face rectangle (planar_target's PlanarPose), each
+/// refined by Gauss-Newton with a floor prior (MAP) and the better plausible one kept, a narrow
 /// re-search of the edges around the projected pose, a covariance, and the reported pose made
 /// canonical under the block's symmetries (block_pose_frames.hpp).
 #pragma once
@@ -33,14 +33,22 @@ struct BlockPoseConfig {
   BlockEdgesConfig edges;
   int refine_passes = 2;           ///< narrow edge re-searches around the projected pose
   double max_reproj_px = 1.0;      ///< corners' RMS error after LM above this: not this block
-  /// IPPE's other solution within this error ratio of the best: the data cannot tell the two
-  /// tilts apart, and the floor prior chooses (the one whose top face is nearer floor_up_cam).
+  /// IPPE's other solution within this error ratio of the chosen one: chosen_by_prior is set
+  /// (and, with tilt_prior_sigma_deg = 0, the smaller tilt wins).
   double ambiguity_ratio = 2.0;
   /// The floor's up direction in the camera frame (unit). Default: a camera looking straight
   /// down (its z axis into the floor). With a hand-eye, base z in the camera frame.
   Eigen::Vector3d floor_up_cam = Eigen::Vector3d(0.0, 0.0, -1.0);
   double max_tilt_deg = 30.0;      ///< top-face normal further from floor_up_cam: implausible
-  double min_corner_sigma_px = 0.02;  ///< floor on the corner noise used for the covariance
+  /// The floor prior in the refinement: the block lies on the floor, so its top face's normal is
+  /// floor_up_cam with this 1-sigma (deg). Near a frontal view four corners hardly constrain the
+  /// tilt (0.1 px of edge bias tilts a 20 mm wide face by degrees and moves Z by millimetres,
+  /// measured); the prior keeps it. 0: corners only.
+  double tilt_prior_sigma_deg = 1.0;
+  /// Floor on the corner noise (px) in the refinement and covariance: the line fits' own
+  /// residuals say ~0.02 px, but a visible side face 1-3 px wide, merged with the top edge by
+  /// blur, biases a side by up to ~0.7 px (measured on the analytic scenes): model error.
+  double min_corner_sigma_px = 0.25;
 };
 
 /// Why a locate() found no block (found false), or `none`.
@@ -60,8 +68,9 @@ struct BlockPose {
   /// Parent-from-block (m): camera-from-block from locate(), base-from-block after
   /// to_base_frame(); canonical in that parent: U in (-90, 90] deg (block_pose_frames.hpp).
   Eigen::Matrix4d T_parent_block = Eigen::Matrix4d::Identity();
-  /// [tx ty tz rx ry rz] (m, rad, right perturbation: PoseMsg's convention), from the corners'
-  /// noise (the line fits' residuals) through the reprojection Jacobian; NaN when not found.
+  /// [tx ty tz rx ry rz] (m, rad, right perturbation: PoseMsg's convention): the inverse of the
+  /// refinement's information (corner noise from the line fits' residuals, plus the floor
+  /// prior); NaN when not found.
   Eigen::Matrix<double, 6, 6> covariance =
       Eigen::Matrix<double, 6, 6>::Constant(std::numeric_limits<double>::quiet_NaN());
   double reproj_px = 0.0;        ///< corners' RMS reprojection error after LM
@@ -102,6 +111,8 @@ class BlockPoseEstimator {
  private:
   /// IPPE + LM on the corners, the choice between the two solutions; false: implausible/reproj.
   core::Result<bool> solve(const TopFace& face, BlockPose& out) noexcept;
+  double refine_pose(const std::array<Eigen::Vector2d, 4>& corners, double sigma_c, Eigen::Matrix4d& T,
+                     Eigen::Matrix<double, 6, 6>& info, double& rms_px) const noexcept;
   void project_top_face(const Eigen::Matrix4d& T_cam_top, std::array<Eigen::Vector2d, 4>& corners) noexcept;
 
   BlockPoseConfig config_;
