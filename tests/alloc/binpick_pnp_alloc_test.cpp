@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Fixed memory in the block-pose code written here: after construction, BlockEdges::refine (edge
-// search, line fits, corners), the symmetry canonicalisation, the base frame, the Epson numbers
+// search, two-edge model, line fits, corners), the symmetry canonicalisation, the base frame, the Epson numbers
 // and the PoseMsg allocate nothing. The whole locate() also runs OpenCV (resize, Otsu,
 // findContours, IPPE, LM, projectPoints), which allocates inside: that count is printed and
 // expected non-zero, which also shows the counter sees this pipeline.
@@ -38,6 +38,8 @@ TEST(BinpickPnpAlloc, EdgesAndFramesAllocateNothingAfterConstruction) {
     for (int i = 0; i < 5; ++i) {
       ASSERT_TRUE(edges.refine(img, approx, 0.0, face));
       ASSERT_TRUE(edges.refine(img, face.corners_px, 3.0, face));
+      const std::array<double, 4> side_face_px = {0.0, 0.0, 2.0, 1.0};  // the two-edge model's path
+      ASSERT_TRUE(edges.refine(img, face.corners_px, 3.0, face, &side_face_px));
       Eigen::Matrix<double, 6, 6> cov = pose->covariance;
       const Eigen::Matrix4d c = bp::canonical_block_pose(pose->T_parent_block, &cov);
       const bp::BlockPose base = bp::to_base_frame(*pose, T_base_cam);

@@ -134,24 +134,21 @@ TEST(BinpickPnpAccuracy, RandomPosesOnTheFloorMeetTheIssueTargets) {
               st.rmse(st.sx) * 1e3, st.rmse(st.sy) * 1e3, st.rmse(st.sz) * 1e3, st.rmse(st.su) / kDeg,
               st.rmse(st.stilt) / kDeg, st.max_dt * 1e3, st.max_du / kDeg, st.success, st.n, within_5sigma, ms_sum / 40,
               ms_max);
-  // The issue's targets: RMSE <= 0.5 mm X/Y, <= 1 mm Z, <= 0.3 deg U, success >= 99 %. X, Y and U
-  // are met and asserted. Z and success are NOT met yet (measured: Z 1.7 mm, 33/40): a side face
-  // 1-3 px wide merges with the top edge under blur and biases that side outward by up to
-  // 1.5 px, which the width turns into Z (docs/bin-picking-pnp.md, "Known gap"). Asserted at
-  // what the method does today, so a regression fails; tighten when the two-edge model lands.
+  // The issue's targets: RMSE <= 0.5 mm X/Y, <= 1 mm Z, <= 0.3 deg U, success (2 mm, 1 deg) >= 99 %
+  // (of 40: all), <= 30 ms per image on one core.
   EXPECT_EQ(st.found, 40);
   EXPECT_LE(st.rmse(st.sx), 0.5e-3);
   EXPECT_LE(st.rmse(st.sy), 0.5e-3);
-  EXPECT_LE(st.rmse(st.sz), 2.5e-3);
+  EXPECT_LE(st.rmse(st.sz), 1.0e-3);
   EXPECT_LE(st.rmse(st.su), 0.3 * kDeg);
-  EXPECT_GE(st.success, 30);
+  EXPECT_GE(st.success, 40);
   EXPECT_GE(within_5sigma, 36);
   EXPECT_LE(ms_sum / 40, 30.0);
 }
 
 TEST(BinpickPnpAccuracy, CornersOnlyWithoutTheFloorPriorStillFindEveryBlock) {
-  // The same kind of scenes with tilt_prior_sigma_deg = 0: X, Y and U stay good; the tilt and
-  // Z are what the prior is for (printed, bounded loosely: the side faces bias the edges).
+  // The same kind of scenes with tilt_prior_sigma_deg = 0: the corners alone (after the
+  // two-edge correction) must meet the targets too; the prior only tightens tilt and Z.
   const auto cam = basler_camera();
   const Eigen::Matrix4d T_cam_floor = camera_over_floor(0.7, 4 * kDeg);
   bp::BlockPoseConfig cfg;
@@ -175,7 +172,9 @@ TEST(BinpickPnpAccuracy, CornersOnlyWithoutTheFloorPriorStillFindEveryBlock) {
               st.rmse(st.stilt) / kDeg, st.success, st.n);
   EXPECT_LE(st.rmse(st.sx), 0.5e-3);
   EXPECT_LE(st.rmse(st.sy), 0.5e-3);
+  EXPECT_LE(st.rmse(st.sz), 1.0e-3);
   EXPECT_LE(st.rmse(st.su), 0.3 * kDeg);
+  EXPECT_GE(st.success, 20);
 }
 
 TEST(BinpickPnpSymmetry, BlockTurnedHalfWayGivesTheSamePoseAndCanonicalU) {

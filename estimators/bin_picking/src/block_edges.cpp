@@ -14,6 +14,8 @@ namespace edgepose::est::binpick {
 namespace {
 constexpr const char* kWhere = "block_edges";
 constexpr double kStepPx = 0.5;  ///< profile sample spacing along the normal
+constexpr double kMinSideFacePx = 0.3;  ///< narrower visible side faces: one edge
+constexpr double kMaxSideFacePx = 8.0;  ///< wider: two separate edges, the nearest peak is right
 
 double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -56,9 +58,12 @@ BlockEdges::BlockEdges(const BlockEdgesConfig& config, int width, int height)
   const auto per_side = static_cast<std::size_t>(diag / std::max(0.5, config_.sample_spacing_px)) + 4;
   for (auto& p : points_) p.reserve(per_side);
   const auto profile = static_cast<std::size_t>(
-      (std::max(config_.search_inside_px + config_.search_outside_px, 2.0 * config_.refine_window_px)) / kStepPx) + 4;
+      (std::max(config_.search_inside_px + config_.search_outside_px, 2.0 * config_.refine_window_px + kMaxSideFacePx)) / kStepPx) + 4;
   profile_.resize(profile);
   gradient_.resize(profile);
+  mean_gradient_.resize(profile);
+  offsets_.reserve(per_side);
+  gauss_table_.resize(static_cast<std::size_t>(2.0 * (static_cast<double>(profile) * kStepPx + 2.0) / 0.05) + 1);
 }
 
 core::Result<bool> BlockEdges::segment(const cv::Mat& grey, TopFace& face) noexcept {
@@ -142,17 +147,34 @@ core::Result<bool> BlockEdges::segment(const cv::Mat& grey, TopFace& face) noexc
 }
 
 bool BlockEdges::refine(const cv::Mat& grey, const std::array<Eigen::Vector2d, 4>& approx, double window_px,
-                        TopFace& face) noexcept {
+                        TopFace& face, const std::array<double, 4>* side_face_px) noexcept {
   if (grey.type() != CV_8UC1 || grey.cols != width_ || grey.rows != height_) return false;
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   for (const auto& c : approx) centre += 0.25 * c;
   const bool wide = window_px <= 0.0;
-  const double s_from = wide ? -config_.search_inside_px : -window_px;
-  const double s_to = wide ? config_.search_outside_px : window_px;
-  const std::size_t n_prof = std::min(profile_.size(), static_cast<std::size_t>((s_to - s_from) / kStepPx) + 1);
   const float sign = config_.polarity == BlockPolarity::bright ? -1.0f : 1.0f;  // outward: top face -> darker
   std::array<Eigen::Vector3d, 4> lines;
-  for (std::size_t k = 0; k < 4; ++k) {
+  // Sides with a hidden side face first: their edges are single steps and give the blur width
+  // the two-edge model of the others uses.
+  std::array<std::size_t, 4> order{};
+  std::size_t n_order = 0;
+  for (int visible = 0; visible < 2; ++visible) {
+    for (std::size_t k = 0; k < 4; ++k) {
+      const bool v = !wide && side_face_px != nullptr && (*side_face_px)[k] > kMinSideFacePx;
+      if (v == (visible == 1)) order[n_order++] = k;
+    }
+  }
+  double sigma_sum = 0.0;
+  int sigma_n = 0;
+  for (const std::size_t k : order) {
+    const bool two_edge = !wide && side_face_px != nullptr && (*side_face_px)[k] > kMinSideFacePx;
+    const bool measure_blur = !wide && !two_edge;
+    const double s_from = wide ? -config_.search_inside_px : -window_px;
+    const double s_to = wide ? config_.search_outside_px : window_px + (two_edge ? kMaxSideFacePx : 0.0);
+    const std::size_t n_prof = std::min(profile_.size(), static_cast<std::size_t>((s_to - s_from) / kStepPx) + 1);
+    std::fill(mean_gradient_.begin(), mean_gradient_.end(), 0.0f);
+    offsets_.clear();
+    face.side_bias_px[k] = 0.0;
     auto& pts = points_[k];
     pts.clear();
     const Eigen::Vector2d a = approx[k];
@@ -184,6 +206,9 @@ bool BlockEdges::refine(const cv::Mat& grey, const std::array<Eigen::Vector2d, 4
         gradient_[i] = sign * (profile_[i + 1] - profile_[i - 1]) / (3.0f * 2.0f * static_cast<float>(kStepPx));
         gmax = std::max(gmax, gradient_[i]);
       }
+      if (!wide) {
+        for (std::size_t i = 1; i + 1 < n_prof; ++i) mean_gradient_[i] += gradient_[i];
+      }
       const float thresh = std::max(static_cast<float>(config_.min_gradient), 0.3f * gmax);
       // Wide pass: the first peak met from the inside is the top face's edge (a visible side face
       // lies beyond it). Narrow pass: the peak nearest the predicted edge.
@@ -203,11 +228,36 @@ bool BlockEdges::refine(const cv::Mat& grey, const std::array<Eigen::Vector2d, 4
         }
       }
       if (pick == 0) continue;
+      if (!wide && pick_dist > window_px) continue;  // the far edge of a wide side face
       const double g0 = gradient_[pick - 1], g1 = gradient_[pick], g2 = gradient_[pick + 1];
       const double den = g0 - 2.0 * g1 + g2;
       const double off = den < 0.0 ? std::clamp(0.5 * (g0 - g2) / den, -0.5, 0.5) : 0.0;
       const double s_edge = s_from + kStepPx * (static_cast<double>(pick) + off);
       pts.push_back(p + s_edge * n);
+      offsets_.push_back(s_edge);
+    }
+    double s_single = 0.0;
+    if (!wide && !pts.empty() && mean_peak(s_from, n_prof, s_single)) {
+      if (measure_blur) {
+        double sigma = 0.0;
+        if (blur_width(s_from, n_prof, s_single, sigma)) {
+          sigma_sum += sigma;
+          ++sigma_n;
+        }
+      } else {
+        const double sigma = sigma_n > 0 ? sigma_sum / sigma_n : 0.9;
+        double bias = 0.0;
+        if (two_edge_bias(s_from, n_prof, s_single, sigma, bias)) {
+          // Move the side's points by the bias; drop those whose peak was another edge.
+          std::size_t kept = 0;
+          for (std::size_t i = 0; i < pts.size(); ++i) {
+            if (std::abs(offsets_[i] - s_single) > 1.0) continue;
+            pts[kept++] = pts[i] - bias * n;
+          }
+          pts.resize(kept);
+          face.side_bias_px[k] = bias;
+        }
+      }
     }
     if (expected == 0 || static_cast<double>(pts.size()) < config_.min_side_coverage * expected || pts.size() < 5) return false;
     double sigma = 0.0;
@@ -220,6 +270,96 @@ bool BlockEdges::refine(const cv::Mat& grey, const std::array<Eigen::Vector2d, 4
     if (std::abs(x.z()) < 1e-12) return false;
     face.corners_px[k] = x.head<2>() / x.z();
   }
+  return true;
+}
+
+// The local maximum of the side's mean gradient profile nearest 0, to sub-pixel (parabola):
+// what the per-point peaks estimate on average.
+bool BlockEdges::mean_peak(double s_from, std::size_t n_prof, double& s_peak) const noexcept {
+  std::size_t pk = 0;
+  double best = 1e9;
+  for (std::size_t i = 2; i + 2 < n_prof; ++i) {
+    const float g = mean_gradient_[i];
+    if (g <= 0.0f || g < mean_gradient_[i - 1] || g <= mean_gradient_[i + 1]) continue;
+    const double d = std::abs(s_from + kStepPx * static_cast<double>(i));
+    if (d < best) {
+      best = d;
+      pk = i;
+    }
+  }
+  if (pk == 0) return false;
+  const double g0 = mean_gradient_[pk - 1], g1 = mean_gradient_[pk], g2 = mean_gradient_[pk + 1];
+  const double den = g0 - 2.0 * g1 + g2;
+  s_peak = s_from + kStepPx * (static_cast<double>(pk) + (den < 0.0 ? std::clamp(0.5 * (g0 - g2) / den, -0.5, 0.5) : 0.0));
+  return true;
+}
+
+// A single blurred step's gradient is a Gaussian: its width from the second moment of the
+// positive part within +-2.5 px of the peak.
+bool BlockEdges::blur_width(double s_from, std::size_t n_prof, double s_peak, double& sigma) const noexcept {
+  double m0 = 0.0, m2 = 0.0;
+  for (std::size_t i = 1; i + 1 < n_prof; ++i) {
+    const double ds = s_from + kStepPx * static_cast<double>(i) - s_peak;
+    if (std::abs(ds) > 2.5 || mean_gradient_[i] <= 0.0f) continue;
+    m0 += mean_gradient_[i];
+    m2 += mean_gradient_[i] * ds * ds;
+  }
+  if (m0 <= 0.0) return false;
+  sigma = std::clamp(std::sqrt(m2 / m0), 0.4, 2.5);
+  return true;
+}
+
+// The side's mean gradient profile against a1 G(s - s0) + a2 G(s - s0 - w), G a Gaussian of
+// the measured blur width: the top edge at s0 (a1 > 0) and the side face's far edge w beyond.
+// s0 and w by grid search (a table of G on the 0.05 px grid), a1 and a2 by linear least
+// squares. bias = s_peak - s0: how far the merged peak sits outside the top edge.
+bool BlockEdges::two_edge_bias(double s_from, std::size_t n_prof, double s_peak, double sigma, double& bias) noexcept {
+  constexpr double kGrid = 0.05;
+  const double inv = 1.0 / (2.0 * sigma * sigma);
+  const int half = static_cast<int>(gauss_table_.size() / 2);
+  for (int j = -half; j <= half; ++j) {
+    const double x = j * kGrid;
+    gauss_table_[static_cast<std::size_t>(j + half)] = static_cast<float>(std::exp(-x * x * inv));
+  }
+  auto G = [&](double x) -> double {
+    const long j = std::lround(x / kGrid);
+    return (j < -half || j > half) ? 0.0 : gauss_table_[static_cast<std::size_t>(j + half)];
+  };
+  double best_cost = INFINITY, best_s0 = s_peak;
+  for (double w = 0.0; w <= kMaxSideFacePx; w += 0.1) {
+    for (double s0 = s_peak - w - 0.3; s0 <= s_peak + 0.3; s0 += kGrid) {
+      double b11 = 0, b12 = 0, b22 = 0, y1 = 0, y2 = 0, yy = 0;
+      for (std::size_t i = 1; i + 1 < n_prof; ++i) {
+        const double s = s_from + kStepPx * static_cast<double>(i);
+        const double e1 = G(s - s0);
+        const double e2 = G(s - s0 - w);
+        const double y = mean_gradient_[i];
+        b11 += e1 * e1;
+        b12 += e1 * e2;
+        b22 += e2 * e2;
+        y1 += e1 * y;
+        y2 += e2 * y;
+        yy += y * y;
+      }
+      const double det = b11 * b22 - b12 * b12;
+      double a1 = 0.0, a2 = 0.0, cost = 0.0;
+      if (det > 1e-6 * b11 * b22) {
+        a1 = (b22 * y1 - b12 * y2) / det;
+        a2 = (b11 * y2 - b12 * y1) / det;
+        cost = yy - a1 * y1 - a2 * y2;
+      } else {  // w ~ 0: one edge
+        a1 = b11 > 0.0 ? y1 / b11 : 0.0;
+        cost = yy - a1 * y1;
+      }
+      if (a1 <= 0.0) continue;
+      if (cost < best_cost) {
+        best_cost = cost;
+        best_s0 = s0;
+      }
+    }
+  }
+  if (!std::isfinite(best_cost)) return false;
+  bias = s_peak - best_s0;
   return true;
 }
 

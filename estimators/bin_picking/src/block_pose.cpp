@@ -59,9 +59,15 @@ BlockPoseEstimator::BlockPoseEstimator(const BlockPoseConfig& config, const plan
   object_m_ = {{-hl, -hw, 0.0f}, {hl, -hw, 0.0f}, {hl, hw, 0.0f}, {-hl, hw, 0.0f}};
   image_px_.resize(4);
   projected_px_.resize(4);
+  const auto h = static_cast<float>(config_.block.height_m);
+  box_m_ = object_m_;
+  for (const auto& p : object_m_) box_m_.emplace_back(p.x, p.y, -h);
+  box_px_.resize(8);
 }
 
-void BlockPoseEstimator::project_top_face(const Eigen::Matrix4d& T, std::array<Eigen::Vector2d, 4>& corners) noexcept {
+void BlockPoseEstimator::project_top_face(const Eigen::Matrix4d& T, std::array<Eigen::Vector2d, 4>& corners,
+                                          std::array<double, 4>& side_face_px) noexcept {
+  side_face_px.fill(0.0);
   try {
     cv::Matx33d R;
     for (int r = 0; r < 3; ++r) {
@@ -71,10 +77,28 @@ void BlockPoseEstimator::project_top_face(const Eigen::Matrix4d& T, std::array<E
     cv::Rodrigues(R, rvec);
     const cv::Matx31d tvec(T(0, 3), T(1, 3), T(2, 3));
     // allocation boundary: projectPoints allocates its Jacobian scratch inside OpenCV.
-    cv::projectPoints(object_m_, rvec, tvec, cv::Mat(camera_.K), camera_.distortion, projected_px_);
-    for (std::size_t i = 0; i < 4; ++i) corners[i] = Eigen::Vector2d(projected_px_[i].x, projected_px_[i].y);
+    cv::projectPoints(box_m_, rvec, tvec, cv::Mat(camera_.K), camera_.distortion, box_px_);
   } catch (const cv::Exception&) {
-    // Keep the corners given: the caller's refine() then searches around the previous estimate.
+    return;  // keep the corners given: refine() then searches around the previous estimate
+  }
+  for (std::size_t i = 0; i < 4; ++i) corners[i] = Eigen::Vector2d(box_px_[i].x, box_px_[i].y);
+  // Side k runs from corner k to k+1; its face is seen when the camera centre (top-face frame)
+  // lies on the outer side of its plane. Outward normals: -y, +x, +y, -x (object_m_'s order).
+  const Eigen::Vector3d C = -T.topLeftCorner<3, 3>().transpose() * T.topRightCorner<3, 1>();
+  const std::array<Eigen::Vector2d, 4> normal_xy = {Eigen::Vector2d(0, -1), Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1),
+                                                    Eigen::Vector2d(-1, 0)};
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (const auto& c : corners) centre += 0.25 * c;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const std::size_t k1 = (k + 1) % 4;
+    const Eigen::Vector2d mid_obj(0.5 * (object_m_[k].x + object_m_[k1].x), 0.5 * (object_m_[k].y + object_m_[k1].y));
+    if (normal_xy[k].dot(C.head<2>() - mid_obj) <= 0.0) continue;
+    const Eigen::Vector2d a = corners[k], b = corners[k1];
+    const Eigen::Vector2d d = (b - a).normalized();
+    Eigen::Vector2d n(-d.y(), d.x());
+    if (n.dot(0.5 * (a + b) - centre) < 0.0) n = -n;
+    const Eigen::Vector2d bottom_mid(0.5 * (box_px_[k + 4].x + box_px_[k1 + 4].x), 0.5 * (box_px_[k + 4].y + box_px_[k1 + 4].y));
+    side_face_px[k] = std::max(0.0, n.dot(bottom_mid - 0.5 * (a + b)));
   }
 }
 
@@ -259,9 +283,10 @@ core::Result<BlockPose> BlockPoseEstimator::locate(const cv::Mat& image) noexcep
   // The wide pass takes the first edge met from the inside; re-search narrowly around the top
   // face projected from the pose, which also straightens sides that caught a neighbouring edge.
   for (int pass = 0; pass < config_.refine_passes; ++pass) {
-    project_top_face(T_cam_top_, approx);
+    std::array<double, 4> side_face_px{};
+    project_top_face(T_cam_top_, approx, side_face_px);
     TopFace narrow = face;
-    if (!edges_.refine(*grey, approx, config_.edges.refine_window_px, narrow)) break;
+    if (!edges_.refine(*grey, approx, config_.edges.refine_window_px, narrow, &side_face_px)) break;
     BlockPose trial = out;
     auto again = solve(narrow, trial);
     if (!again) return core::fail(again.error());

@@ -43,6 +43,7 @@ struct TopFace {
   std::array<Eigen::Vector2d, 4> corners_px{};
   std::array<double, 4> line_sigma_px{};   ///< RMS distance of each side's points to its line
   std::array<int, 4> line_points{};        ///< points kept per side
+  std::array<double, 4> side_bias_px{};    ///< two-edge correction applied per side (px, outward +)
   int candidates = 0;                      ///< block-like silhouettes seen in the image
 };
 
@@ -62,9 +63,18 @@ class BlockEdges {
   /// face. `window_px` <= 0 uses the wide first-pass search (inside_px .. outside_px of the
   /// given side, first edge met from the inside), > 0 searches +- window_px around it (nearest
   /// peak). Returns false when a side has too few edge points (a side hidden or off the image).
+  ///
+  /// `side_face_px` (narrow pass only): per side, the predicted width (px, along the outward
+  /// normal) of the visible side face beyond it, 0 when hidden. Beyond a visible face's top
+  /// edge lies its far edge; blur merges the two when the face is a few px wide and the
+  /// gradient peak moves outward. The sides with hidden faces give the blur width (the second
+  /// moment of their mean gradient profile); each visible side's mean profile is fitted with
+  /// two Gaussians of that width at s0 and s0 + w (s0, w by grid search, amplitudes by linear
+  /// least squares), its points are moved by the peak's offset from s0 and those whose peak is
+  /// more than 1 px from the mean peak are dropped (TopFace::side_bias_px).
   /// No allocation, no throw.
   bool refine(const cv::Mat& grey, const std::array<Eigen::Vector2d, 4>& approx, double window_px,
-              TopFace& face) noexcept;
+              TopFace& face, const std::array<double, 4>* side_face_px = nullptr) noexcept;
 
   /// Edge points of the last refine(), per side (for tests and drawing).
   const std::vector<Eigen::Vector2d>& side_points(int side) const noexcept { return points_[static_cast<std::size_t>(side)]; }
@@ -79,8 +89,15 @@ class BlockEdges {
   cv::Mat mask_;   ///< its thresholded copy (findContours works on it in place)
   std::vector<std::vector<cv::Point>> contours_;
   std::array<std::vector<Eigen::Vector2d>, 4> points_;
+  bool mean_peak(double s_from, std::size_t n_prof, double& s_peak) const noexcept;
+  bool blur_width(double s_from, std::size_t n_prof, double s_peak, double& sigma) const noexcept;
+  bool two_edge_bias(double s_from, std::size_t n_prof, double s_peak, double sigma, double& bias) noexcept;
+
   std::vector<float> profile_;
   std::vector<float> gradient_;
+  std::vector<float> mean_gradient_;  ///< a side's gradient profiles summed (two-edge model)
+  std::vector<double> offsets_;       ///< per point of a side: its peak's offset along the normal
+  std::vector<float> gauss_table_;    ///< G on a 0.05 px grid for the current blur width
 };
 
 /// Orders four corners as TopFace documents (long side first, negative signed area). Of the two

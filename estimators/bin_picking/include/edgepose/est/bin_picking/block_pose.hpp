@@ -41,13 +41,13 @@ struct BlockPoseConfig {
   Eigen::Vector3d floor_up_cam = Eigen::Vector3d(0.0, 0.0, -1.0);
   double max_tilt_deg = 30.0;      ///< top-face normal further from floor_up_cam: implausible
   /// The floor prior in the refinement: the block lies on the floor, so its top face's normal is
-  /// floor_up_cam with this 1-sigma (deg). Near a frontal view four corners hardly constrain the
-  /// tilt (0.1 px of edge bias tilts a 20 mm wide face by degrees and moves Z by millimetres,
-  /// measured); the prior keeps it. 0: corners only.
+  /// floor_up_cam with this 1-sigma (deg); near a frontal view four corners constrain the tilt
+  /// weakly (IPPE's two solutions fit about equally). 0: corners only. A block resting on
+  /// others is tilted a few degrees: set this to the expected tilt spread.
   double tilt_prior_sigma_deg = 1.0;
   /// Floor on the corner noise (px) in the refinement and covariance: the line fits' own
-  /// residuals say ~0.02 px, but a visible side face 1-3 px wide, merged with the top edge by
-  /// blur, biases a side by up to ~0.7 px (measured on the analytic scenes): model error.
+  /// residuals say ~0.02 px, below what unmodelled effects (texture, the two-edge model's fit)
+  /// leave; with this floor the true error stayed within 5 sigma in 40 of 40 analytic scenes.
   double min_corner_sigma_px = 0.25;
 };
 
@@ -113,7 +113,10 @@ class BlockPoseEstimator {
   core::Result<bool> solve(const TopFace& face, BlockPose& out) noexcept;
   double refine_pose(const std::array<Eigen::Vector2d, 4>& corners, double sigma_c, Eigen::Matrix4d& T,
                      Eigen::Matrix<double, 6, 6>& info, double& rms_px) const noexcept;
-  void project_top_face(const Eigen::Matrix4d& T_cam_top, std::array<Eigen::Vector2d, 4>& corners) noexcept;
+  /// The top face's corners projected from T_cam_top, and per side the width (px, outward) of
+  /// the side face seen beyond it (0: hidden), for BlockEdges::refine's two-edge model.
+  void project_top_face(const Eigen::Matrix4d& T_cam_top, std::array<Eigen::Vector2d, 4>& corners,
+                        std::array<double, 4>& side_face_px) noexcept;
 
   BlockPoseConfig config_;
   planar_target::CameraIntrinsics camera_;
@@ -122,6 +125,8 @@ class BlockPoseEstimator {
   std::vector<cv::Point3f> object_m_;  ///< top-face corners in the top-face frame (z = 0)
   std::vector<cv::Point2f> image_px_;
   std::vector<cv::Point2f> projected_px_;
+  std::vector<cv::Point3f> box_m_;      ///< top (0..3) and bottom (4..7) corners, top-face frame
+  std::vector<cv::Point2f> box_px_;
   Eigen::Matrix4d T_cam_top_ = Eigen::Matrix4d::Identity();
   Stats stats_;
 };
