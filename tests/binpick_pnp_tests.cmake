@@ -15,3 +15,10 @@ if(EDGEPOSE_BUILD_ALLOC_TESTS)
   target_include_directories(alloc_binpick_pnp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/alloc ${CMAKE_CURRENT_SOURCE_DIR}/unit)
   target_compile_options(alloc_binpick_pnp PRIVATE -UNDEBUG)
 endif()
+
+# On the simulated cell (tools/binpick_sim, when built): the issue's targets on rendered images.
+if(TARGET edgepose_binpick_sim)
+  edgepose_test(integration_binpick_pnp_cell LABEL integration
+                SOURCES integration/binpick_pnp_cell_test.cpp
+                DEPS edgepose::est_bin_picking_pnp edgepose::binpick_sim)
+endif()

@@ -62,13 +62,13 @@ inline Eigen::Matrix4d camera_over_floor(double height_m, double tilt_rad) {
   return T_floor_cam.inverse();
 }
 
-/// Paints the block (length x width x height, block frame of block_pose.hpp) at T_cam_block
+/// Paints the block (length x width x height, centred block frame of block_pose.hpp) at T_cam_block
 /// into `img` (CV_8UC1, already holding the floor).
 inline void paint_block(cv::Mat& img, const est::planar_target::CameraIntrinsics& cam, const Eigen::Matrix4d& T_cam_block,
                         const Shading& shade, double L = 0.144, double W = 0.020, double H = 0.0065) {
   std::vector<cv::Point3d> corners;
   for (int i = 0; i < 8; ++i) {
-    corners.emplace_back((i & 1) ? L / 2 : -L / 2, (i & 2) ? W / 2 : -W / 2, (i & 4) ? H : 0.0);
+    corners.emplace_back((i & 1) ? L / 2 : -L / 2, (i & 2) ? W / 2 : -W / 2, (i & 4) ? H / 2 : -H / 2);
   }
   cv::Matx33d R;
   for (int r = 0; r < 3; ++r) {
@@ -94,7 +94,7 @@ inline void paint_block(cv::Mat& img, const est::planar_target::CameraIntrinsics
     double grey;
   };
   const std::array<Face, 5> faces = {{
-      {{4, 5, 7, 6}, {0, 0, 1}, {0, 0, H}, shade.top},
+      {{4, 5, 7, 6}, {0, 0, 1}, {0, 0, H / 2}, shade.top},
       {{1, 3, 7, 5}, {1, 0, 0}, {L / 2, 0, 0}, shade.side_x},
       {{0, 4, 6, 2}, {-1, 0, 0}, {-L / 2, 0, 0}, shade.side_x},
       {{2, 6, 7, 3}, {0, 1, 0}, {0, W / 2, 0}, shade.side_y},
@@ -143,7 +143,7 @@ inline void paint_block(cv::Mat& img, const est::planar_target::CameraIntrinsics
 inline bool in_view(const est::planar_target::CameraIntrinsics& cam, const Eigen::Matrix4d& T_cam_block, double margin_px,
                     double L = 0.144, double W = 0.020, double H = 0.0065) {
   for (int i = 0; i < 8; ++i) {
-    const Eigen::Vector3d X((i & 1) ? L / 2 : -L / 2, (i & 2) ? W / 2 : -W / 2, (i & 4) ? H : 0.0);
+    const Eigen::Vector3d X((i & 1) ? L / 2 : -L / 2, (i & 2) ? W / 2 : -W / 2, (i & 4) ? H / 2 : -H / 2);
     const Eigen::Vector3d p = T_cam_block.topLeftCorner<3, 3>() * X + T_cam_block.topRightCorner<3, 1>();
     if (p.z() <= 0) return false;
     const double u = cam.K(0, 0) * p.x() / p.z() + cam.K(0, 2);

@@ -23,9 +23,10 @@ using namespace edgepose::test::binpick_pnp;
 namespace edgepose::test {
 namespace {
 
-// Block lying flat at (x, y) on the floor with yaw u (floor frame), as camera-from-block.
+// Block lying flat at (x, y) on the floor with yaw u (floor frame), as camera-from-block (its
+// centre half the thickness above the floor).
 Eigen::Matrix4d block_on_floor(const Eigen::Matrix4d& T_cam_floor, double x, double y, double u) {
-  return T_cam_floor * make_T(x, y, 0.0, u, 0.0, 0.0);
+  return T_cam_floor * make_T(x, y, 0.00325, u, 0.0, 0.0);
 }
 
 double signed_area(const std::array<Eigen::Vector2d, 4>& c) {
@@ -45,7 +46,7 @@ TEST(BinpickPnpCorners, FaceUpTopFaceProjectsInTheEstimatorsOrder) {
     std::array<Eigen::Vector2d, 4> c;
     const double X[4][2] = {{-0.072, -0.01}, {0.072, -0.01}, {0.072, 0.01}, {-0.072, 0.01}};
     for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector3d p = T.topLeftCorner<3, 3>() * Eigen::Vector3d(X[k][0], X[k][1], 0.0065) + T.topRightCorner<3, 1>();
+      const Eigen::Vector3d p = T.topLeftCorner<3, 3>() * Eigen::Vector3d(X[k][0], X[k][1], 0.00325) + T.topRightCorner<3, 1>();
       c[static_cast<std::size_t>(k)] = Eigen::Vector2d(cam.K(0, 0) * p.x() / p.z() + cam.K(0, 2), cam.K(1, 1) * p.y() / p.z() + cam.K(1, 2));
     }
     EXPECT_LT(signed_area(c), 0.0) << "yaw " << i * 10 + 3;

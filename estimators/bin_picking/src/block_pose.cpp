@@ -59,7 +59,7 @@ BlockPoseEstimator::BlockPoseEstimator(const BlockPoseConfig& config, const plan
   object_m_ = {{-hl, -hw, 0.0f}, {hl, -hw, 0.0f}, {hl, hw, 0.0f}, {-hl, hw, 0.0f}};
   image_px_.resize(4);
   projected_px_.resize(4);
-  const auto h = static_cast<float>(config_.block.height_m);
+  const auto h = static_cast<float>(config_.block.height_m);  // bottom face, in the top face's frame
   box_m_ = object_m_;
   for (const auto& p : object_m_) box_m_.emplace_back(p.x, p.y, -h);
   box_px_.resize(8);
@@ -229,9 +229,10 @@ core::Result<bool> BlockPoseEstimator::solve(const TopFace& face, BlockPose& out
   T_cam_top_ = chosen.T;
   const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(info[pick]);
   const Eigen::Matrix<double, 6, 6> cov = ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity());
-  // From the top face's frame to the block's (origin h below, on the floor): t_b = t - h R e_z,
-  // so d t_b = d t + h R [e_z]x d delta (right perturbation), the rotation perturbation unchanged.
-  const double h = config_.block.height_m;
+  // From the top face's frame to the block's (origin h = height / 2 below, at the centre):
+  // t_b = t - h R e_z, so d t_b = d t + h R [e_z]x d delta (right perturbation), the rotation
+  // perturbation unchanged.
+  const double h = 0.5 * config_.block.height_m;
   Eigen::Matrix4d shift = Eigen::Matrix4d::Identity();
   shift(2, 3) = -h;
   out.T_parent_block = T_cam_top_ * shift;

@@ -20,8 +20,9 @@
 
 namespace edgepose::est::binpick {
 
-/// The block (issue 5: 144 x 20 x 6.5 mm). Block frame: origin at the centre of the face it lies
-/// on, x along the length, y along the width, z up through the visible top face (z = height_m).
+/// The block (issue 5: 144 x 20 x 6.5 mm). Block frame: origin at the block's centre, x along
+/// the length, y along the width, z out through the visible top face (z = height_m / 2), as the
+/// simulated cell's labels (tools/binpick_sim) and the regression method use it.
 struct BlockGeometry {
   double length_m = 0.144;
   double width_m = 0.020;
