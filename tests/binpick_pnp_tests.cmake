@@ -22,3 +22,19 @@ if(TARGET edgepose_binpick_sim)
                 SOURCES integration/binpick_pnp_cell_test.cpp
                 DEPS edgepose::est_bin_picking_pnp edgepose::binpick_sim)
 endif()
+
+# The CLI end to end: `edgepose binpick render`, then `binpick locate --method pnp` (started
+# through the cross emulator when there is one, as integration/ does).
+if(TARGET edgepose_binpick_sim AND EDGEPOSE_HAVE_OPENCV_IMGCODECS)
+  find_package(nlohmann_json 3 REQUIRED)
+  set(binpick_pnp_cli_emulator "")
+  if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+    list(GET CMAKE_CROSSCOMPILING_EMULATOR 0 binpick_pnp_cli_emulator)
+  endif()
+  edgepose_test(integration_binpick_pnp_cli LABEL integration
+                SOURCES integration/binpick_pnp_cli_test.cpp integration/cli_process.cpp
+                DEPS edgepose::binpick_sim edgepose_test_support edgepose_dep::opencv nlohmann_json::nlohmann_json)
+  target_include_directories(integration_binpick_pnp_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+  target_compile_definitions(integration_binpick_pnp_cli PRIVATE EDGEPOSE_CLI_EMULATOR="${binpick_pnp_cli_emulator}")
+  add_dependencies(integration_binpick_pnp_cli edgepose)
+endif()

@@ -42,6 +42,10 @@ if(TARGET edgepose_binpick_sim)  # binpick render / train / locate: need OpenCV 
     target_sources(edgepose PRIVATE src/cmd_binpick_locate.cpp)
     target_link_libraries(edgepose PRIVATE edgepose::est_bin_picking_vision)
     target_compile_definitions(edgepose PRIVATE EDGEPOSE_HAVE_BINPICK_VISION=1)
+    if(TARGET edgepose_est_bin_picking_pnp)  # --method pnp (docs/bin-picking-pnp.md)
+      target_link_libraries(edgepose PRIVATE edgepose::est_bin_picking_pnp)
+      target_compile_definitions(edgepose PRIVATE EDGEPOSE_HAVE_BINPICK_PNP=1)
+    endif()
   endif()
 endif()
 target_compile_definitions(edgepose PRIVATE

@@ -16,6 +16,10 @@
 #include "edgepose/binpick_sim/cell_model.hpp"
 #include "edgepose/est/bin_picking/block_features.hpp"
 #include "edgepose/est/bin_picking/linear_pose_model.hpp"
+#ifdef EDGEPOSE_HAVE_BINPICK_PNP
+#include "edgepose/est/bin_picking/block_pose.hpp"
+#include "edgepose/est/bin_picking/block_pose_frames.hpp"
+#endif
 
 namespace edgepose::tools {
 
@@ -26,14 +30,21 @@ using ordered_json = nlohmann::ordered_json;
 
 constexpr const char* kUsage =
     "usage: edgepose binpick locate --method regression --model model.json --camera K.yaml\n"
-    "                               [--cell cell.yaml] [--block-size-mm 144 20 6.5] IMAGE... [--json]\n\n"
+    "                               [--cell cell.yaml] [--block-size-mm 144 20 6.5] IMAGE... [--json]\n"
+    "       edgepose binpick locate --method pnp --camera K.yaml [--hand-eye HE.yaml]\n"
+    "                               [--block-size-mm 144 20 6.5] IMAGE... [--json]\n\n"
     "Finds the block in each image and prints its pose. K.yaml is OpenCV FileStorage YAML (camera_matrix,\n"
     "distortion_coefficients, image_width, image_height); every image must have that size.\n"
     "regression: the paper's image variables into the model file's six equations (edgepose binpick train);\n"
     "xyzuvw is in the stage frame of the training labels (mm, Epson U/V/W degrees, U in [-90, 90)).\n"
     "T is built from xyzuvw: stage-from-block, or camera-from-block with --cell (a file with T_cam_stage_m,\n"
-    "as edgepose binpick render writes). --json: one line per image: {\"image\", \"found\", \"status\"\n"
-    "(found, no_block, several_blobs, at_border), \"xyzuvw\", \"T\" (4x4, m, row-major; null when not\n"
+    "as edgepose binpick render writes).\n"
+    "pnp: the block's top-face corners to sub-pixel accuracy, IPPE + refinement with a floor prior\n"
+    "(docs/bin-picking-pnp.md); T is camera-from-block, or base-from-block with --hand-eye (HE.yaml: OpenCV\n"
+    "FileStorage with a 4x4 T = T_base_cam in m; its base z is the floor's up direction); xyzuvw in that\n"
+    "frame (U in (-90, 90]).\n"
+    "--json: one line per image: {\"image\", \"found\", \"status\" (regression: found, no_block, several_blobs,\n"
+    "at_border; pnp: found, no_blob, no_edges, implausible, reprojection), \"xyzuvw\", \"T\" (4x4, m, row-major; null when not\n"
     "found), \"frame\", \"ms\"}. A missing K.yaml or model, an unreadable image or one of the wrong size:\n"
     "one line, exit 2.";
 
@@ -48,6 +59,7 @@ struct LocateOptions {
   std::string model_path;
   std::string camera_path;
   std::string cell_path;
+  std::string hand_eye_path;
   std::array<double, 3> block_mm{144.0, 20.0, 6.5};
   bool json = false;
   bool help = false;
@@ -127,6 +139,10 @@ bool make_regression_locator(const LocateOptions& o, const Camera& cam, Locator&
     error = "--method regression needs --model model.json";
     return false;
   }
+  if (!o.hand_eye_path.empty()) {
+    error = "--hand-eye is for --method pnp (regression reports the stage frame of its labels)";
+    return false;
+  }
   auto model = bp::LinearPoseModel::load(o.model_path);
   if (!model) {
     error = std::string(model.error().message());
@@ -181,6 +197,59 @@ bool make_regression_locator(const LocateOptions& o, const Camera& cam, Locator&
   return true;
 }
 
+#ifdef EDGEPOSE_HAVE_BINPICK_PNP
+// The model-based method (docs/bin-picking-pnp.md): camera-from-block, or base-from-block.
+bool make_pnp_locator(const LocateOptions& o, const Camera& cam, Locator& locator, std::string& frame, std::string& error) {
+  if (!o.cell_path.empty()) {
+    error = "--cell is for --method regression; pnp takes the robot's frame from --hand-eye HE.yaml";
+    return false;
+  }
+  est::planar_target::CameraIntrinsics intr;
+  intr.K = cam.K;
+  if (!cam.distortion.empty()) cam.distortion.reshape(1, 1).convertTo(intr.distortion, CV_64F);
+  intr.width = cam.width;
+  intr.height = cam.height;
+  bp::BlockPoseConfig config;
+  config.block.length_m = o.block_mm[0] / 1000.0;
+  config.block.width_m = o.block_mm[1] / 1000.0;
+  config.block.height_m = o.block_mm[2] / 1000.0;
+  bool in_base = false;
+  Eigen::Matrix4d T_base_cam = Eigen::Matrix4d::Identity();
+  frame = "camera";
+  if (!o.hand_eye_path.empty()) {
+    auto he = bp::read_hand_eye(o.hand_eye_path.c_str());
+    if (!he) {
+      error = std::string(he.error().message());
+      return false;
+    }
+    T_base_cam = *he;
+    in_base = true;
+    frame = "base";
+    config.floor_up_cam = T_base_cam.topLeftCorner<3, 3>().transpose() * Eigen::Vector3d::UnitZ();
+  }
+  auto estimator = std::make_shared<bp::BlockPoseEstimator>(config, intr);
+  locator = [estimator, in_base, T_base_cam](const cv::Mat& image, LocateResult& out, std::string& err) {
+    auto r = estimator->locate(image);
+    if (!r) {
+      err = std::string(r.error().message());
+      return false;
+    }
+    if (!r->found) {
+      out.status = bp::to_string(r->miss);
+      return true;
+    }
+    const bp::BlockPose pose = in_base ? bp::to_base_frame(*r, T_base_cam) : *r;
+    const auto n = bp::to_xyzuvw_mm_deg(pose.T_parent_block);
+    for (std::size_t i = 0; i < 6; ++i) out.xyzuvw[i] = n[i];
+    out.T = pose.T_parent_block;
+    out.status = "found";
+    out.found = true;
+    return true;
+  };
+  return true;
+}
+#endif
+
 struct Method {
   const char* name;
   LocatorFactory make;
@@ -190,6 +259,9 @@ struct Method {
 const std::vector<Method>& methods() {
   static const std::vector<Method> kMethods = {
       {"regression", make_regression_locator},
+#ifdef EDGEPOSE_HAVE_BINPICK_PNP
+      {"pnp", make_pnp_locator},
+#endif
   };
   return kMethods;
 }
@@ -220,8 +292,12 @@ bool parse(int argc, char** argv, LocateOptions& o, std::string& error) {
         }
       }
     } else if (arg == "--hand-eye") {
-      error = "--hand-eye is not supported by this build yet";
-      return false;
+      const char* v = value();
+      if (!v) {
+        error = arg + " needs a value";
+        return false;
+      }
+      o.hand_eye_path = v;
     } else if (arg.size() > 1 && arg[0] == '-') {
       error = "unknown option " + arg;
       return false;
