@@ -6,7 +6,7 @@ if(NOT TARGET edgepose_est_bin_picking_pnp)
 endif()
 edgepose_test(unit_binpick_pnp LABEL unit
               SOURCES unit/binpick_pnp_test.cpp
-              DEPS edgepose::est_bin_picking_pnp edgepose_test_support)
+              DEPS edgepose::est_bin_picking_pnp edgepose::hal_mock edgepose_test_support)
 
 if(EDGEPOSE_BUILD_ALLOC_TESTS)
   edgepose_test(alloc_binpick_pnp LABEL alloc SOURCES alloc/binpick_pnp_alloc_test.cpp $<TARGET_OBJECTS:edgepose_alloc_counter>

@@ -93,8 +93,9 @@ inline void paint_block(cv::Mat& img, const est::planar_target::CameraIntrinsics
     Eigen::Vector3d point;
     double grey;
   };
-  const std::array<Face, 5> faces = {{
+  const std::array<Face, 6> faces = {{
       {{4, 5, 7, 6}, {0, 0, 1}, {0, 0, H / 2}, shade.top},
+      {{0, 2, 3, 1}, {0, 0, -1}, {0, 0, -H / 2}, shade.top},  // the two large faces look alike
       {{1, 3, 7, 5}, {1, 0, 0}, {L / 2, 0, 0}, shade.side_x},
       {{0, 4, 6, 2}, {-1, 0, 0}, {-L / 2, 0, 0}, shade.side_x},
       {{2, 6, 7, 3}, {0, 1, 0}, {0, W / 2, 0}, shade.side_y},

@@ -2,7 +2,7 @@
 // Model-based block pose on analytic scenes (binpick_pnp_scene.hpp): corner order, accuracy over
 // random poses against the exact pose the scene was drawn from (modulo the block's 180-degree
 // turn), the symmetry's canonical U range, the IPPE choice under a tilted camera, the hand-eye
-// frame and Epson numbers, and bad input (no block, cut block, two blocks, wrong size/type).
+// frame, Epson numbers and a PoseSink, and bad input (no block, cut block, two blocks, wrong size/type).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +15,7 @@
 #include "edgepose/est/bin_picking/block_edges.hpp"
 #include "edgepose/est/bin_picking/block_pose.hpp"
 #include "edgepose/est/bin_picking/block_pose_frames.hpp"
+#include "edgepose/hal/mock/mock_pose_sink.hpp"
 #include "test_files.hpp"
 
 namespace bp = edgepose::est::binpick;
@@ -201,6 +202,18 @@ TEST(BinpickPnpSymmetry, BlockTurnedHalfWayGivesTheSamePoseAndCanonicalU) {
     const double u = std::atan2(ra->T_parent_block(1, 0), ra->T_parent_block(0, 0)) / kDeg;
     EXPECT_NEAR(u, expect, 0.3) << yaw_deg;
   }
+  // The flip: a block lying on its other large face (truth turned 180 deg about its x axis) looks
+  // the same; the reported pose keeps z out of the visible face, i.e. equals truth * Rx(pi)
+  // (modulo the half turn about z).
+  {
+    const Eigen::Matrix4d up = block_on_floor(T_cam_floor, -0.02, 0.0, 30 * kDeg);
+    const Eigen::Matrix4d flipped = up * make_T(0, 0, 0, 0, 0, kPi);
+    auto r = est.locate(render(cam, {flipped}, Shading{}, 2));
+    ASSERT_TRUE(r && r->found);
+    EXPECT_LT(pose_error(r->T_parent_block, up).angle_rad, 1.0 * kDeg);
+    EXPECT_LT(pose_error(r->T_parent_block, up).dt.norm(), 0.5e-3);
+    EXPECT_LT(r->T_parent_block(2, 2), 0.0);  // block z towards the camera (camera z points away)
+  }
   // canonical_block_pose on a hand-made pose: U = 120 deg turns to -60 deg, the origin stays,
   // the rotation covariance's x/y cross terms with t flip sign.
   Eigen::Matrix4d T = make_T(0.1, 0.2, 0.3, 120 * kDeg, 0, 0);
@@ -278,6 +291,14 @@ TEST(BinpickPnpFrames, HandEyeGivesBaseFramePoseInEpsonNumbers) {
   EXPECT_NEAR(n[4], 0.0, 1.5);
   EXPECT_NEAR(n[5], 0.0, 3.0);
   const core::PoseMsg msg = bp::to_pose_msg(in_base, "base", 5, 1234);
+  // Published through a PoseSink (the mock: the smallest complete one), it arrives unchanged.
+  hal::mock::MockPoseSink sink({});
+  ASSERT_TRUE(sink.configure().has_value());
+  ASSERT_TRUE(sink.start().has_value());
+  ASSERT_TRUE(sink.publish(msg).has_value());
+  ASSERT_EQ(sink.recorded().size(), 1u);
+  EXPECT_LT((sink.recorded()[0].T_parent_child.matrix() - in_base.T_parent_block).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_EQ(sink.recorded()[0].status, core::PoseStatus::ok);
   EXPECT_EQ(msg.status, core::PoseStatus::ok);
   EXPECT_TRUE(msg.has_covariance());
   EXPECT_EQ(msg.parent.view(), "base");
