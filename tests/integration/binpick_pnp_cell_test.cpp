@@ -58,7 +58,7 @@ TEST(BinpickPnpCell, RenderedCellMeetsTheIssueTargets) {
 
   bp::BlockPoseConfig cfg;
   cfg.floor_up_cam = T_stage_cam.topLeftCorner<3, 3>().transpose() * Eigen::Vector3d::UnitZ();
-  cfg.tilt_prior_sigma_deg = 3.0;  // blocks rest on others: tilts of a few degrees are real
+  // Default tilt_prior_sigma_deg (0): blocks rest tilted on others here (block_pose.hpp).
   bp::BlockPoseEstimator est(cfg, intrinsics(scene.camera));
   cv::setNumThreads(1);
 

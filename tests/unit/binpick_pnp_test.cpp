@@ -89,6 +89,7 @@ TEST(BinpickPnpAccuracy, RandomPosesOnTheFloorMeetTheIssueTargets) {
   const Eigen::Matrix4d T_cam_floor = camera_over_floor(0.7, 4 * kDeg);
   bp::BlockPoseConfig cfg;
   cfg.floor_up_cam = T_cam_floor.block<3, 1>(0, 2);
+  cfg.tilt_prior_sigma_deg = 1.0;  // the blocks lie flat on the one floor here
   bp::BlockPoseEstimator est(cfg, cam);
   std::mt19937 rng(7);  // seeded: the same 40 scenes every run
   std::uniform_real_distribution<double> ux(-0.12, 0.12), uy(-0.08, 0.08), uyaw(-kPi, kPi);
@@ -169,9 +170,10 @@ TEST(BinpickPnpAccuracy, CornersOnlyWithoutTheFloorPriorStillFindEveryBlock) {
     ASSERT_TRUE(r && r->found) << i;
     st.add(pose_error(r->T_parent_block, truth));
   }
-  std::printf("corners only (20 scenes): RMSE x %.3f y %.3f z %.3f mm, U %.3f deg, tilt %.3f deg; success %d/%d\n",
+  std::printf("corners only (20 scenes): RMSE x %.3f y %.3f z %.3f mm, U %.3f deg, tilt %.3f deg; success %d/%d; "
+              "IPPE ambiguity decided by the floor in %llu\n",
               st.rmse(st.sx) * 1e3, st.rmse(st.sy) * 1e3, st.rmse(st.sz) * 1e3, st.rmse(st.su) / kDeg,
-              st.rmse(st.stilt) / kDeg, st.success, st.n);
+              st.rmse(st.stilt) / kDeg, st.success, st.n, static_cast<unsigned long long>(est.stats().chosen_by_prior));
   EXPECT_LE(st.rmse(st.sx), 0.5e-3);
   EXPECT_LE(st.rmse(st.sy), 0.5e-3);
   EXPECT_LE(st.rmse(st.sz), 1.0e-3);

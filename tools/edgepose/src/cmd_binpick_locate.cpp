@@ -32,7 +32,7 @@ constexpr const char* kUsage =
     "usage: edgepose binpick locate --method regression --model model.json --camera K.yaml\n"
     "                               [--cell cell.yaml] [--block-size-mm 144 20 6.5] IMAGE... [--json]\n"
     "       edgepose binpick locate --method pnp --camera K.yaml [--hand-eye HE.yaml]\n"
-    "                               [--block-size-mm 144 20 6.5] IMAGE... [--json]\n\n"
+    "                               [--tilt-prior-deg 0] [--block-size-mm 144 20 6.5] IMAGE... [--json]\n\n"
     "Finds the block in each image and prints its pose. K.yaml is OpenCV FileStorage YAML (camera_matrix,\n"
     "distortion_coefficients, image_width, image_height); every image must have that size.\n"
     "regression: the paper's image variables into the model file's six equations (edgepose binpick train);\n"
@@ -42,7 +42,7 @@ constexpr const char* kUsage =
     "pnp: the block's top-face corners to sub-pixel accuracy, IPPE + refinement with a floor prior\n"
     "(docs/bin-picking-pnp.md); T is camera-from-block, or base-from-block with --hand-eye (HE.yaml: OpenCV\n"
     "FileStorage with a 4x4 T = T_base_cam in m; its base z is the floor's up direction); xyzuvw in that\n"
-    "frame (U in (-90, 90]).\n"
+    "frame (U in (-90, 90]). --tilt-prior-deg: a floor prior, how far blocks tilt (1 sigma, deg; default 0: none).\n"
     "--json: one line per image: {\"image\", \"found\", \"status\" (regression: found, no_block, several_blobs,\n"
     "at_border; pnp: found, no_blob, no_edges, implausible, reprojection), \"xyzuvw\", \"T\" (4x4, m, row-major; null when not\n"
     "found), \"frame\", \"ms\"}. A missing K.yaml or model, an unreadable image or one of the wrong size:\n"
@@ -60,6 +60,7 @@ struct LocateOptions {
   std::string camera_path;
   std::string cell_path;
   std::string hand_eye_path;
+  double tilt_prior_deg = -1.0;  ///< pnp: floor prior 1-sigma; < 0: the estimator's default
   std::array<double, 3> block_mm{144.0, 20.0, 6.5};
   bool json = false;
   bool help = false;
@@ -213,6 +214,7 @@ bool make_pnp_locator(const LocateOptions& o, const Camera& cam, Locator& locato
   config.block.length_m = o.block_mm[0] / 1000.0;
   config.block.width_m = o.block_mm[1] / 1000.0;
   config.block.height_m = o.block_mm[2] / 1000.0;
+  if (o.tilt_prior_deg >= 0.0) config.tilt_prior_sigma_deg = o.tilt_prior_deg;
   bool in_base = false;
   Eigen::Matrix4d T_base_cam = Eigen::Matrix4d::Identity();
   frame = "camera";
@@ -290,6 +292,14 @@ bool parse(int argc, char** argv, LocateOptions& o, std::string& error) {
           error = "--block-size-mm wants three positive lengths (mm)";
           return false;
         }
+      }
+    } else if (arg == "--tilt-prior-deg") {
+      const char* v = value();
+      char* end = nullptr;
+      o.tilt_prior_deg = v ? std::strtod(v, &end) : -1.0;
+      if (!v || *end != '\0' || !(o.tilt_prior_deg >= 0.0 && o.tilt_prior_deg <= 45.0)) {
+        error = "--tilt-prior-deg wants an angle in 0 .. 45 (deg)";
+        return false;
       }
     } else if (arg == "--hand-eye") {
       const char* v = value();

@@ -41,11 +41,13 @@ struct BlockPoseConfig {
   /// down (its z axis into the floor). With a hand-eye, base z in the camera frame.
   Eigen::Vector3d floor_up_cam = Eigen::Vector3d(0.0, 0.0, -1.0);
   double max_tilt_deg = 30.0;      ///< top-face normal further from floor_up_cam: implausible
-  /// The floor prior in the refinement: the block lies on the floor, so its top face's normal is
-  /// floor_up_cam with this 1-sigma (deg); near a frontal view four corners constrain the tilt
-  /// weakly (IPPE's two solutions fit about equally). 0: corners only. A block resting on
-  /// others is tilted a few degrees: set this to the expected tilt spread.
-  double tilt_prior_sigma_deg = 1.0;
+  /// The floor prior in the refinement: the top face's normal is floor_up_cam with this 1-sigma
+  /// (deg); 0 (default): corners only, and when IPPE's two solutions fit within
+  /// ambiguity_ratio the one nearer the floor wins. Measured on the rendered cell (blocks tilted
+  /// up to 4 deg on stacks, 40 images each at 500 and 800 mm): corners only gave the best Z
+  /// (0.17 / 0.20 mm RMSE) and tilt; a 1 deg prior there doubled Z (0.35 / 0.94 mm). For blocks
+  /// lying flat on one floor a 1 deg prior helps (analytic scenes: Z 0.30 -> 0.12 mm).
+  double tilt_prior_sigma_deg = 0.0;
   /// Floor on the corner noise (px) in the refinement and covariance: the line fits' own
   /// residuals say ~0.02 px, below what unmodelled effects (texture, the two-edge model's fit)
   /// leave; with this floor the true error stayed within 5 sigma in 40 of 40 analytic scenes.
