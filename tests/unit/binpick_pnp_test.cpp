@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <fstream>
 #include <random>
@@ -23,6 +24,13 @@ using namespace edgepose::test::binpick_pnp;
 
 namespace edgepose::test {
 namespace {
+
+// CPU time of this thread (ms): the one-core cost of a call, whatever else shares the machine.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
 
 // Block lying flat at (x, y) on the floor with yaw u (floor frame), as camera-from-block (its
 // centre half the thickness above the floor).
@@ -94,7 +102,7 @@ TEST(BinpickPnpAccuracy, RandomPosesOnTheFloorMeetTheIssueTargets) {
   std::mt19937 rng(7);  // seeded: the same 40 scenes every run
   std::uniform_real_distribution<double> ux(-0.12, 0.12), uy(-0.08, 0.08), uyaw(-kPi, kPi);
   Stat st;
-  double ms_sum = 0, ms_max = 0;
+  double ms_sum = 0, ms_max = 0, cpu_sum = 0;
   int within_5sigma = 0;
   cv::setNumThreads(1);
   for (int i = 0; i < 40; ++i) {
@@ -104,8 +112,10 @@ TEST(BinpickPnpAccuracy, RandomPosesOnTheFloorMeetTheIssueTargets) {
     } while (!in_view(cam, truth, 20.0));
     const cv::Mat img = render(cam, {truth}, Shading{}, 100 + i);
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = thread_cpu_ms();
     auto r = est.locate(img);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    cpu_sum += thread_cpu_ms() - c0;
     ms_sum += ms;
     ms_max = std::max(ms_max, ms);
     ASSERT_TRUE(r.has_value()) << r.error().message();
@@ -133,10 +143,10 @@ TEST(BinpickPnpAccuracy, RandomPosesOnTheFloorMeetTheIssueTargets) {
   }
   std::printf("analytic scenes (40, 1920x1374, noise 2, blur 0.7, floor prior 1 deg): RMSE x %.3f y %.3f z %.3f mm, U %.3f deg, tilt %.3f deg; "
               "max |dt| %.3f mm, max |dU| %.3f deg; success %d/%d; within 5 sigma (1e-5 m slack) %d; "
-              "locate mean %.2f ms max %.2f ms (one thread)\n",
+              "locate mean %.2f ms max %.2f ms wall, %.2f ms CPU (one thread)\n",
               st.rmse(st.sx) * 1e3, st.rmse(st.sy) * 1e3, st.rmse(st.sz) * 1e3, st.rmse(st.su) / kDeg,
               st.rmse(st.stilt) / kDeg, st.max_dt * 1e3, st.max_du / kDeg, st.success, st.n, within_5sigma, ms_sum / 40,
-              ms_max);
+              ms_max, cpu_sum / 40);
   // The issue's targets: RMSE <= 0.5 mm X/Y, <= 1 mm Z, <= 0.3 deg U, success (2 mm, 1 deg) >= 99 %
   // (of 40: all), <= 30 ms per image on one core.
   EXPECT_EQ(st.found, 40);
@@ -146,7 +156,7 @@ TEST(BinpickPnpAccuracy, RandomPosesOnTheFloorMeetTheIssueTargets) {
   EXPECT_LE(st.rmse(st.su), 0.3 * kDeg);
   EXPECT_GE(st.success, 40);
   EXPECT_GE(within_5sigma, 36);
-  EXPECT_LE(ms_sum / 40, 30.0);
+  EXPECT_LE(cpu_sum / 40, 30.0);  // CPU time: wall time grows with whatever shares the cores
 }
 
 TEST(BinpickPnpAccuracy, CornersOnlyWithoutTheFloorPriorStillFindEveryBlock) {
