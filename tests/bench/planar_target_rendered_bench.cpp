@@ -30,6 +30,7 @@ const cv::Matx33d kK(900, 0, 640, 0, 900, 360, 0, 0, 1);
 
 struct Truth {
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  double tilt_deg = 0.0;
 };
 
 struct Outcome {
@@ -50,6 +51,35 @@ const char* name(Condition c) {
     case Condition::occlusion: return "occl 30%";
   }
   return "";
+}
+
+// Poses: 5 ranges x 4 tilts x 2 draws of tilt axis, roll and lateral offset (kept in view).
+std::vector<Truth> bench_poses() {
+  std::vector<Truth> poses;
+  cv::RNG prng(2024);
+  for (double d : {0.5, 1.0, 2.0, 3.0, 4.0}) {
+    for (double tilt : {0.0, 30.0, 45.0, 60.0}) {
+      for (int k = 0; k < 2; ++k) {
+        const double ax = prng.uniform(0.0, 2.0 * M_PI);
+        const Eigen::Vector3d axis(std::cos(ax), std::sin(ax), 0.0);
+        Truth t;
+        t.T.topLeftCorner<3, 3>() = (Eigen::AngleAxisd(prng.uniform(-M_PI, M_PI), Eigen::Vector3d::UnitZ()) *
+                                     Eigen::AngleAxisd(tilt * M_PI / 180.0, axis)).toRotationMatrix();
+        t.T.topRightCorner<3, 1>() = Eigen::Vector3d(prng.uniform(-0.15, 0.15) * d, prng.uniform(-0.08, 0.08) * d, d);
+        t.tilt_deg = tilt;
+        poses.push_back(t);
+      }
+    }
+  }
+  return poses;
+}
+
+// Template pixel -> image pixel for a pose (the renderer's own mapping).
+cv::Matx33d true_homography(const cv::Mat& tmpl, const Truth& truth) {
+  const Eigen::Matrix4d& T = truth.T;
+  const cv::Matx33d S(kW / tmpl.cols, 0, -0.5 * kW, 0, kH / tmpl.rows, -0.5 * kH, 0, 0, 1);
+  const cv::Matx33d Rt(T(0, 0), T(0, 1), T(0, 3), T(1, 0), T(1, 1), T(1, 3), T(2, 0), T(2, 1), T(2, 3));
+  return kK * Rt * S;
 }
 
 cv::Mat render(const cv::Mat& tmpl, const Truth& truth, Condition cond, cv::RNG& rng) {
@@ -176,22 +206,7 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
   cam.width = 1280;
   cam.height = 720;
 
-  // Poses: 5 ranges x 4 tilts x 2 draws of tilt axis, roll and lateral offset (kept in view).
-  std::vector<Truth> poses;
-  cv::RNG prng(2024);
-  for (double d : {0.5, 1.0, 2.0, 3.0, 4.0}) {
-    for (double tilt : {0.0, 30.0, 45.0, 60.0}) {
-      for (int k = 0; k < 2; ++k) {
-        const double ax = prng.uniform(0.0, 2.0 * M_PI);
-        const Eigen::Vector3d axis(std::cos(ax), std::sin(ax), 0.0);
-        Truth t;
-        t.T.topLeftCorner<3, 3>() = (Eigen::AngleAxisd(prng.uniform(-M_PI, M_PI), Eigen::Vector3d::UnitZ()) *
-                                     Eigen::AngleAxisd(tilt * M_PI / 180.0, axis)).toRotationMatrix();
-        t.T.topRightCorner<3, 1>() = Eigen::Vector3d(prng.uniform(-0.15, 0.15) * d, prng.uniform(-0.08, 0.08) * d, d);
-        poses.push_back(t);
-      }
-    }
-  }
+  const std::vector<Truth> poses = bench_poses();
 
   struct Method {
     const char* label;
@@ -250,5 +265,123 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
                   100.0 * t.precise / t.n, t.wrong, t.flagged, Tally::median(t.t_pct), Tally::median(t.r_deg));
     }
     EXPECT_EQ(tallies[0].n, static_cast<int>(poses.size()));
+  }
+}
+
+// Where far and steep views are lost (EDGEPOSE_BENCH_DIAG=1; skipped otherwise). For every sharp
+// view it re-runs the locator's detection stages with the public parts (FastHessian, rBRIEF via
+// cv::ORB::compute, the template pyramid as configure_template builds it) and counts, with the
+// renderer's true homography: template features whose projection lies in the image ("vis"),
+// those with an image keypoint within 2.5 px and 0.6-1.6x the projected size ("rep"eatable),
+// those whose descriptor is within 80 bits there ("d80"), those whose nearest image descriptor
+// is that keypoint ("nn"); then the locator's own matches, inliers and status.
+TEST(PlanarTargetRenderedBench, DiagnoseStages) {
+  if (!std::getenv("EDGEPOSE_BENCH_DIAG")) GTEST_SKIP() << "set EDGEPOSE_BENCH_DIAG=1";
+  const std::string dir = edgepose::test::opencv_samples_dir();
+  if (dir.empty()) GTEST_SKIP() << "*** OpenCV samples unavailable ***";
+  cv::setNumThreads(1);
+  const cv::Mat tmpl = cv::imread(dir + "/graf1.png", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(tmpl.empty());
+  pt::CameraIntrinsics cam;
+  cam.K = kK;
+  cam.width = 1280;
+  cam.height = 720;
+  pt::PlanarTargetLocator::Config c;
+  c.tracking = false;
+  pt::PlanarTargetLocator loc(c, {});
+  ASSERT_TRUE(loc.configure_template(tmpl).has_value());
+  ASSERT_TRUE(loc.configure_target(kW, kH, cam).has_value());
+
+  pt::FastHessian fh(c.fast_hessian, 1920, 1080);
+  auto orb = cv::ORB::create(2000, c.fast_hessian.orb_scale_factor, c.fast_hessian.orb_levels);
+  std::vector<cv::KeyPoint> tk;  // template pyramid, in template pixels
+  std::vector<int> tlevel;
+  cv::Mat td;
+  cv::Mat level = tmpl;
+  for (int lv = 0; lv < c.template_levels; ++lv) {
+    if (lv > 0) {
+      cv::Mat smaller;
+      cv::resize(level, smaller, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+      level = smaller;
+      if (std::min(level.cols, level.rows) < 64) break;
+    }
+    std::vector<cv::KeyPoint> k;
+    cv::Mat d;
+    ASSERT_TRUE(fh.detect(level, k).has_value());
+    orb->compute(level, k, d);
+    const float s = static_cast<float>(tmpl.cols) / static_cast<float>(level.cols);
+    std::printf("template level %d (%dx%d): %zu keypoints described\n", lv, level.cols, level.rows, k.size());
+    for (cv::KeyPoint kp : k) {
+      kp.pt *= s;
+      kp.size *= s;
+      tk.push_back(kp);
+      tlevel.push_back(lv);
+    }
+    td.push_back(d);
+  }
+  std::printf("%5s %5s %6s %6s | %5s %5s %5s %5s | %6s %6s %7s %s\n", "range", "tilt", "img_kp", "in_q", "vis", "rep",
+              "d80", "nn", "match", "inl", "status", "rep by template level");
+  const std::vector<Truth> poses = bench_poses();
+  cv::RNG rng(7);
+  for (const Truth& truth : poses) {
+    const cv::Mat img = render(tmpl, truth, Condition::sharp, rng);
+    const cv::Matx33d H = true_homography(tmpl, truth);
+    std::vector<cv::KeyPoint> ik;
+    cv::Mat id;
+    ASSERT_TRUE(fh.detect(img, ik).has_value());
+    orb->compute(img, ik, id);
+    std::vector<cv::Point2f> quad;
+    for (cv::Point2f p : {cv::Point2f(0, 0), cv::Point2f(static_cast<float>(tmpl.cols), 0),
+                          cv::Point2f(static_cast<float>(tmpl.cols), static_cast<float>(tmpl.rows)),
+                          cv::Point2f(0, static_cast<float>(tmpl.rows))}) {
+      const cv::Vec3d q = H * cv::Vec3d(p.x, p.y, 1.0);
+      quad.emplace_back(static_cast<float>(q[0] / q[2]), static_cast<float>(q[1] / q[2]));
+    }
+    int in_quad = 0;
+    for (const cv::KeyPoint& k : ik) in_quad += cv::pointPolygonTest(quad, k.pt, false) > 0 ? 1 : 0;
+    int vis = 0, rep = 0, d80 = 0, nn = 0;
+    std::array<int, 4> rep_level{};
+    for (std::size_t t = 0; t < tk.size(); ++t) {
+      const cv::Vec3d q = H * cv::Vec3d(tk[t].pt.x, tk[t].pt.y, 1.0);
+      const cv::Point2f p(static_cast<float>(q[0] / q[2]), static_cast<float>(q[1] / q[2]));
+      if (p.x < 0 || p.y < 0 || p.x >= 1280 || p.y >= 720) continue;
+      ++vis;
+      // Local scale of H at the point: sqrt |det J|.
+      const double w = q[2];
+      const double j00 = (H(0, 0) - p.x * H(2, 0)) / w, j01 = (H(0, 1) - p.x * H(2, 1)) / w;
+      const double j10 = (H(1, 0) - p.y * H(2, 0)) / w, j11 = (H(1, 1) - p.y * H(2, 1)) / w;
+      const double scale = std::sqrt(std::abs(j00 * j11 - j01 * j10));
+      const double want = tk[t].size * scale;
+      int best = -1;
+      double best_d2 = 2.5 * 2.5;
+      for (std::size_t i = 0; i < ik.size(); ++i) {
+        const cv::Point2f e = ik[i].pt - p;
+        const double d2 = e.x * e.x + e.y * e.y;
+        const double ratio = ik[i].size / want;
+        if (d2 < best_d2 && ratio > 0.6 && ratio < 1.6) {
+          best_d2 = d2;
+          best = static_cast<int>(i);
+        }
+      }
+      if (best < 0 || best >= id.rows) continue;
+      ++rep;
+      ++rep_level[static_cast<std::size_t>(tlevel[t])];
+      const int dist = pt::BinaryMatcher::hamming(td.ptr<std::uint8_t>(static_cast<int>(t)), id.ptr<std::uint8_t>(best));
+      if (dist <= 80) ++d80;
+      int nn_i = -1, nn_d = 1 << 30;
+      for (int i = 0; i < id.rows; ++i) {
+        const int dd = pt::BinaryMatcher::hamming(td.ptr<std::uint8_t>(static_cast<int>(t)), id.ptr<std::uint8_t>(i));
+        if (dd < nn_d) {
+          nn_d = dd;
+          nn_i = i;
+        }
+      }
+      if (nn_i >= 0 && (ik[static_cast<std::size_t>(nn_i)].pt - p).dot(ik[static_cast<std::size_t>(nn_i)].pt - p) < 9.0f) ++nn;
+    }
+    auto r = loc.locate(img);
+    const char* status = !r ? "error" : !r->found ? "miss" : r->status == edgepose::core::PoseStatus::degenerate ? "ambig" : "ok";
+    std::printf("%5.1f %5.0f %6zu %6d | %5d %5d %5d %5d | %6d %6d %7s %d/%d/%d/%d\n", truth.T.topRightCorner<3, 1>().norm(),
+                truth.tilt_deg, ik.size(), in_quad, vis, rep, d80, nn, r ? r->homography.matches : -1,
+                r ? r->homography.inliers : -1, status, rep_level[0], rep_level[1], rep_level[2], rep_level[3]);
   }
 }
