@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "edgepose/est/planar_target/planar_target.hpp"
+#include "planar_target_bench_env.hpp"
 #include "planar_target_samples.hpp"
 
 namespace pt = edgepose::est::planar_target;
@@ -48,6 +49,7 @@ TEST(PlanarTargetBench, FrameTimes1280x720) {
       pt::PlanarTargetLocator::Config c;
       c.detector = det;
       c.tracking = tracking;
+      apply_env(c);
       pt::PlanarTargetLocator loc(c, {});
       ASSERT_TRUE(loc.configure_template(tmpl).has_value());
       ASSERT_TRUE(loc.configure_target(0.8, 0.64, cam).has_value());

@@ -19,6 +19,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "edgepose/est/planar_target/planar_target.hpp"
+#include "planar_target_bench_env.hpp"
 #include "planar_target_samples.hpp"
 
 namespace pt = edgepose::est::planar_target;
@@ -218,6 +219,7 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
     c.detector = det;
     c.tracking = false;  // every view is an independent first sighting
     c.preprocess.deblur = deblur;
+    apply_env(c);
     auto loc = std::make_shared<pt::PlanarTargetLocator>(c, pt::PlanarTargetLocator::Capacity{});
     EXPECT_TRUE(loc->configure_template(tmpl).has_value());
     EXPECT_TRUE(loc->configure_target(kW, kH, cam).has_value());
@@ -246,7 +248,9 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
               " precise: <= 1 %% and <= 1 deg; wrong: status ok but outside 5 %% / 5 deg; ambig: status degenerate (tilt ambiguous)\n", poses.size());
   std::printf("%-16s %-28s %8s %8s %6s %6s %9s %9s\n", "condition", "method", "correct", "precise", "wrong", "ambig", "med t %",
               "med R deg");
+  const char* only = std::getenv("EDGEPOSE_BENCH_ONLY");  // e.g. "sharp": that condition alone
   for (Condition cond : {Condition::sharp, Condition::blur, Condition::noise, Condition::light, Condition::occlusion}) {
+    if (only && std::string(only) != name(cond)) continue;
     std::vector<Tally> tallies(methods.size());
     cv::RNG rng(7);
     std::string by_pose;
@@ -288,39 +292,24 @@ TEST(PlanarTargetRenderedBench, DiagnoseStages) {
   cam.height = 720;
   pt::PlanarTargetLocator::Config c;
   c.tracking = false;
+  apply_env(c);
   pt::PlanarTargetLocator loc(c, {});
   ASSERT_TRUE(loc.configure_template(tmpl).has_value());
   ASSERT_TRUE(loc.configure_target(kW, kH, cam).has_value());
 
   pt::FastHessian fh(c.fast_hessian, 1920, 1080);
   auto orb = cv::ORB::create(2000, c.fast_hessian.orb_scale_factor, c.fast_hessian.orb_levels);
-  std::vector<cv::KeyPoint> tk;  // template pyramid, in template pixels
+  // The locator's own template features; their level is read from the size (level 0 is the
+  // finest: size <= 2x the smallest seen).
+  const std::vector<cv::KeyPoint>& tk = loc.template_points();
+  const cv::Mat& td = loc.template_descriptors();
+  float min_size = 1e9f;
+  for (const cv::KeyPoint& k : tk) min_size = std::min(min_size, k.size);
   std::vector<int> tlevel;
-  cv::Mat td;
-  cv::Mat level = tmpl;
-  for (int lv = 0; lv < c.template_levels; ++lv) {
-    if (lv > 0) {
-      cv::Mat smaller;
-      cv::resize(level, smaller, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-      level = smaller;
-      if (std::min(level.cols, level.rows) < 64) break;
-    }
-    std::vector<cv::KeyPoint> k;
-    cv::Mat d;
-    ASSERT_TRUE(fh.detect(level, k).has_value());
-    orb->compute(level, k, d);
-    const float s = static_cast<float>(tmpl.cols) / static_cast<float>(level.cols);
-    std::printf("template level %d (%dx%d): %zu keypoints described\n", lv, level.cols, level.rows, k.size());
-    for (cv::KeyPoint kp : k) {
-      kp.pt *= s;
-      kp.size *= s;
-      tk.push_back(kp);
-      tlevel.push_back(lv);
-    }
-    td.push_back(d);
-  }
+  for (const cv::KeyPoint& k : tk) tlevel.push_back(std::clamp(static_cast<int>(std::log2(k.size / min_size) * 0.5), 0, 3));
+  std::printf("template: %zu features\n", tk.size());
   std::printf("%5s %5s %6s %6s | %5s %5s %5s %5s | %6s %6s %7s %s\n", "range", "tilt", "img_kp", "in_q", "vis", "rep",
-              "d80", "nn", "match", "inl", "status", "rep by template level");
+              "d80", "nn", "match", "inl", "status", "rep by size class (x1 x4 x16 x64)");
   const std::vector<Truth> poses = bench_poses();
   cv::RNG rng(7);
   for (const Truth& truth : poses) {

@@ -41,6 +41,65 @@ int BinaryMatcher::hamming(const std::uint8_t* a, const std::uint8_t* b) noexcep
   return d;
 }
 
+namespace {
+// One query row against every train row: best and second-best distance, and each train row's
+// best query so far (the cross check). kHw: the popcount instruction (x86-64 needs the popcnt
+// extension, picked at run time below; aarch64 always has one).
+template <bool kHw>
+[[gnu::always_inline]] inline void scan_row(const std::uint8_t* qd, const cv::Mat& train, int nt, int q, int& best,
+                                            int& second, int& best_t, int* best_distance_of_train,
+                                            int* best_query_of_train) noexcept {
+  std::uint64_t a0, a1, a2, a3;
+  std::memcpy(&a0, qd, 8);
+  std::memcpy(&a1, qd + 8, 8);
+  std::memcpy(&a2, qd + 16, 8);
+  std::memcpy(&a3, qd + 24, 8);
+  auto pc = [](std::uint64_t x) { return kHw ? __builtin_popcountll(x) : popcount64(x); };
+  int b1 = best, b2 = second, bt = best_t;  // in registers, not through the references
+  const std::uint8_t* row = train.data;
+  const std::size_t step = train.step;
+  for (int t = 0; t < nt; ++t, row += step) {
+    std::uint64_t x0, x1, x2, x3;
+    std::memcpy(&x0, row, 8);
+    std::memcpy(&x1, row + 8, 8);
+    std::memcpy(&x2, row + 16, 8);
+    std::memcpy(&x3, row + 24, 8);
+    const int d = pc(a0 ^ x0) + pc(a1 ^ x1) + pc(a2 ^ x2) + pc(a3 ^ x3);
+    if (d < b1) {
+      b2 = b1;
+      b1 = d;
+      bt = t;
+    } else if (d < b2) {
+      b2 = d;
+    }
+    if (d < best_distance_of_train[t]) {
+      best_distance_of_train[t] = d;
+      best_query_of_train[t] = q;
+    }
+  }
+  best = b1;
+  second = b2;
+  best_t = bt;
+}
+#if defined(__x86_64__) && !defined(__POPCNT__)
+[[gnu::target("popcnt")]] void scan_row_hw(const std::uint8_t* qd, const cv::Mat& train, int nt, int q, int& best,
+                                           int& second, int& best_t, int* bd, int* bq) noexcept {
+  scan_row<true>(qd, train, nt, q, best, second, best_t, bd, bq);
+}
+void scan_row_sw(const std::uint8_t* qd, const cv::Mat& train, int nt, int q, int& best, int& second, int& best_t,
+                 int* bd, int* bq) noexcept {
+  scan_row<false>(qd, train, nt, q, best, second, best_t, bd, bq);
+}
+using ScanRow = void (*)(const std::uint8_t*, const cv::Mat&, int, int, int&, int&, int&, int*, int*) noexcept;
+const ScanRow kScanRow = __builtin_cpu_supports("popcnt") ? scan_row_hw : scan_row_sw;
+#else
+void kScanRow(const std::uint8_t* qd, const cv::Mat& train, int nt, int q, int& best, int& second, int& best_t,
+              int* bd, int* bq) noexcept {
+  scan_row<true>(qd, train, nt, q, best, second, best_t, bd, bq);
+}
+#endif
+}  // namespace
+
 void BinaryMatcher::match(const cv::Mat& query, const cv::Mat& train, const MatchConfig& config,
                           std::vector<Match>& out) noexcept {
   out.clear();
@@ -50,24 +109,11 @@ void BinaryMatcher::match(const cv::Mat& query, const cv::Mat& train, const Matc
   std::fill(best_distance_of_train_.begin(), best_distance_of_train_.begin() + nt, kNone);
   std::fill(best_query_of_train_.begin(), best_query_of_train_.begin() + nt, -1);
   for (int q = 0; q < query.rows; ++q) {
-    const std::uint8_t* qd = query.ptr<std::uint8_t>(q);
     int best = kNone;
     int second = kNone;
     int best_t = -1;
-    for (int t = 0; t < nt; ++t) {
-      const int d = hamming(qd, train.ptr<std::uint8_t>(t));
-      if (d < best) {
-        second = best;
-        best = d;
-        best_t = t;
-      } else if (d < second) {
-        second = d;
-      }
-      if (d < best_distance_of_train_[t]) {
-        best_distance_of_train_[t] = d;
-        best_query_of_train_[t] = q;
-      }
-    }
+    kScanRow(query.ptr<std::uint8_t>(q), train, nt, q, best, second, best_t, best_distance_of_train_.data(),
+             best_query_of_train_.data());
     if (best_t < 0 || best > config.max_distance_bits) continue;
     if (second != kNone && static_cast<float>(best) >= config.ratio * static_cast<float>(second)) continue;
     if (out.size() < out.capacity()) out.push_back({q, best_t, best});

@@ -37,7 +37,7 @@ PlanarTargetLocator::PlanarTargetLocator(const Config& config, const Capacity& c
                                                            : capacity.max_keypoints;
   orb_ = cv::ORB::create(features, config_.fast_hessian.orb_scale_factor, config_.fast_hessian.orb_levels);
   const auto n_image = static_cast<std::size_t>(capacity.max_keypoints) * kMaxChannels;
-  const auto n = n_image * static_cast<std::size_t>(std::max(1, config_.template_levels));  // template side
+  const auto n = static_cast<std::size_t>(template_rows());  // template side
   for (cv::Mat& c : channel_buf_) c.create(capacity.max_height, capacity.max_width, CV_8UC1);
   if (config_.preprocess.deblur == Deblur::richardson_lucy) {
     deblur_ = std::make_unique<GaussianDeblur>(config_.preprocess.deblur_params, capacity.max_width, capacity.max_height);
@@ -184,38 +184,104 @@ void PlanarTargetLocator::match_channels(bool guided, float radius_px) noexcept 
   }
 }
 
+int PlanarTargetLocator::template_rows() const noexcept {
+  const int per_level = capacity_.max_keypoints * kMaxChannels;
+  const int levels = std::max(1, config_.template_levels);
+  const int tilt_rows = std::max(0, config_.template_tilt_views) * levels * kMaxChannels *
+                        std::min(capacity_.max_keypoints, config_.template_tilt_max_keypoints);
+  return per_level * levels + tilt_rows;
+}
+
+// Features of one template view (a pyramid level, maybe affine-simulated): detected on a
+// reflect-padded copy, kept where they fall inside the view and inside the template, mapped to
+// template pixels. Configure time: allocations allowed.
+core::Status PlanarTargetLocator::add_template_view(const cv::Mat& view, const cv::Matx23d& view_to_template,
+                                                    int max_keypoints, std::vector<cv::KeyPoint>& points,
+                                                    cv::Mat& descriptors) {
+  const int pad = std::clamp(std::min((capacity_.max_width - view.cols) / 2, (capacity_.max_height - view.rows) / 2), 0,
+                             std::max(0, config_.template_pad_px));
+  cv::Mat padded;
+  cv::copyMakeBorder(view, padded, pad, pad, pad, pad, cv::BORDER_REFLECT101);
+  EDGEPOSE_TRY(prepare(padded, false));
+  EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, padded.cols, padded.rows), image_points_, image_storage_,
+                               image_descriptors_, image_ranges_));
+  const double scale = std::sqrt(std::abs(view_to_template(0, 0) * view_to_template(1, 1) -
+                                          view_to_template(0, 1) * view_to_template(1, 0)));
+  // FastHessian returns the strongest first per channel; keep up to max_keypoints per channel.
+  std::array<int, kMaxChannels> kept{};
+  for (std::size_t i = 0; i < image_points_.size(); ++i) {
+    cv::KeyPoint kp = image_points_[i];
+    const cv::Point2f p = kp.pt - cv::Point2f(static_cast<float>(pad), static_cast<float>(pad));
+    if (p.x < 0 || p.y < 0 || p.x >= static_cast<float>(view.cols) || p.y >= static_cast<float>(view.rows)) continue;
+    const cv::Vec2d q = view_to_template * cv::Vec3d(p.x, p.y, 1.0);
+    if (q[0] < 0 || q[1] < 0 || q[0] >= template_limit_.width || q[1] >= template_limit_.height) continue;
+    int& k = kept[static_cast<std::size_t>(std::clamp(kp.class_id, 0, kMaxChannels - 1))];
+    if (k >= max_keypoints) continue;
+    ++k;
+    kp.pt = cv::Point2f(static_cast<float>(q[0]), static_cast<float>(q[1]));
+    kp.size *= static_cast<float>(scale);
+    points.push_back(kp);
+    descriptors.push_back(image_descriptors_.row(static_cast<int>(i)));
+  }
+  return {};
+}
+
 core::Status PlanarTargetLocator::configure_template(const cv::Mat& template_image) noexcept {
   have_template_ = false;
   have_track_ = false;
   if (config_.preprocess.deblur == Deblur::wiener) {
     return core::fail(core::make_error(core::Errc::unsupported, kWhere, "Wiener deblurring is not built yet (use richardson_lucy)"));
   }
+  if (template_image.empty()) return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "empty template"));
+  template_limit_ = template_image.size();
   // A template pyramid (configure time, allocations allowed): features found on the template
   // shrunk by 2, 4, ... describe it as it looks from farther away, where the full-size
-  // template's features fall below the image detector's smallest scale.
+  // template's features fall below the image detector's smallest scale. With tilt views, the
+  // same for each affine-simulated view (ASIFT sec. 4.1: rotate by phi, blur along x by
+  // 0.8 sqrt(t^2 - 1), subsample x by t).
   std::vector<cv::KeyPoint> all_points;
-  std::vector<int> all_rows;
   cv::Mat all_descriptors;
+  const int n_tilt = std::max(0, config_.template_tilt_views);
   try {
-    cv::Mat level_image = template_image;
-    for (int level = 0; level < std::max(1, config_.template_levels); ++level) {
-      if (level > 0) {
-        cv::Mat smaller;
-        cv::resize(level_image, smaller, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-        level_image = smaller;
-        if (std::min(level_image.cols, level_image.rows) < kMinTemplateLevelPx) break;
+    for (int view = 0; view <= n_tilt; ++view) {
+      cv::Mat view_image = template_image;
+      cv::Matx23d to_template(1, 0, 0, 0, 1, 0);  // view px -> template px
+      int max_kp = capacity_.max_keypoints;
+      if (view > 0) {
+        const double t = std::max(1.0f, config_.template_tilt);
+        const double phi = M_PI * (view - 1) / n_tilt;
+        const double c = std::cos(phi), s = std::sin(phi);
+        const double w = template_image.cols, h = template_image.rows;
+        const double rw = std::abs(c) * w + std::abs(s) * h, rh = std::abs(s) * w + std::abs(c) * h;
+        // p_rot = Rot(phi) (p - centre) + rotated centre
+        const cv::Matx23d rot(c, -s, 0.5 * rw - (c * 0.5 * w - s * 0.5 * h), s, c, 0.5 * rh - (s * 0.5 * w + c * 0.5 * h));
+        cv::Mat rotated;
+        cv::warpAffine(template_image, rotated, rot, cv::Size(static_cast<int>(std::ceil(rw)), static_cast<int>(std::ceil(rh))),
+                       cv::INTER_LINEAR, cv::BORDER_REFLECT101);
+        cv::GaussianBlur(rotated, rotated, cv::Size(0, 0), 0.8 * std::sqrt(t * t - 1.0), 0.01);
+        cv::resize(rotated, view_image, cv::Size(), 1.0 / t, 1.0, cv::INTER_AREA);
+        const double sx = static_cast<double>(rotated.cols) / view_image.cols;
+        // p = Rot(-phi) (p_rot - rotated centre) + centre, p_rot = (sx x, y)
+        const double ox = 0.5 * rw, oy = 0.5 * rh;
+        to_template = cv::Matx23d(c * sx, s, -c * ox - s * oy + 0.5 * w, -s * sx, c, s * ox - c * oy + 0.5 * h);
+        max_kp = std::min(max_kp, config_.template_tilt_max_keypoints);
+        // The view is shown only where the rotated template was: mask the reflected corners
+        // out by keeping keypoints whose template position lies inside the template.
       }
-      const float to_template = static_cast<float>(template_image.cols) / static_cast<float>(level_image.cols);
-      EDGEPOSE_TRY(prepare(level_image, false));
-      EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, level_image.cols, level_image.rows), image_points_, image_storage_,
-                                   image_descriptors_, image_ranges_));
-      for (std::size_t i = 0; i < image_points_.size(); ++i) {
-        cv::KeyPoint kp = image_points_[i];
-        kp.pt *= to_template;
-        kp.size *= to_template;
-        all_points.push_back(kp);
+      cv::Mat level_image = view_image;
+      for (int level = 0; level < std::max(1, config_.template_levels); ++level) {
+        if (level > 0) {
+          cv::Mat smaller;
+          cv::resize(level_image, smaller, cv::Size(), config_.template_scale_step, config_.template_scale_step, cv::INTER_AREA);
+          level_image = smaller;
+          if (std::min(level_image.cols, level_image.rows) < kMinTemplateLevelPx) break;
+        }
+        const double sx = static_cast<double>(view_image.cols) / level_image.cols;
+        const double sy = static_cast<double>(view_image.rows) / level_image.rows;
+        const cv::Matx23d& A = to_template;
+        const cv::Matx23d level_to_template(A(0, 0) * sx, A(0, 1) * sy, A(0, 2), A(1, 0) * sx, A(1, 1) * sy, A(1, 2));
+        EDGEPOSE_TRY(add_template_view(level_image, level_to_template, max_kp, all_points, all_descriptors));
       }
-      all_descriptors.push_back(image_descriptors_);
     }
   } catch (const cv::Exception& e) {
     return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "OpenCV: %s", e.msg.c_str()));

@@ -58,7 +58,19 @@ class PlanarTargetLocator {
     float refine_radius_px = 8.0f;         ///< first pass window; halves each pass, >= 3 px
     double refine_inlier_px = 2.0;         ///< residual kept for the least-squares refit
     int min_template_keypoints = 50;       ///< fewer: configure_template() fails
-    int template_levels = 4;               ///< template pyramid: full, 1/2, 1/4, 1/8 size (>= 64 px)
+    int template_levels = 4;               ///< template pyramid: full, 1/2, 1/4, 1/8 size (>= 32 px)
+    float template_scale_step = 0.5f;      ///< each template level is this times the previous
+    /// Each template level is detected on a copy padded by this many reflected pixels, so that
+    /// features near its edges survive rBRIEF's 31 px border cull (a 100 px level kept 6 of
+    /// them without). Only keypoints inside the level are kept.
+    int template_pad_px = 48;
+    /// Affine-simulated template views (ASIFT, Morel & Yu, SIAM J. Imaging Sci. 2(2), 2009,
+    /// sec. 4): the template compressed by `template_tilt` along `template_tilt_views` directions
+    /// 180 / n deg apart, each with its own pyramid, so a target seen at ~60 deg still finds
+    /// descriptors of its foreshortened look (rendered bench, sharp: 68 -> 80 % correct). 0: off.
+    int template_tilt_views = 4;
+    float template_tilt = 2.0f;
+    int template_tilt_max_keypoints = 400;  ///< strongest kept per simulated view and level
     int min_inliers = 20;                  ///< fewer: no_target
     double min_inlier_ratio = 0.2;         ///< inliers / initial matches below this: no_target
     double max_reproj_px = 3.0;            ///< pose RMS reprojection above this: no_target
@@ -134,10 +146,13 @@ class PlanarTargetLocator {
   void reset_tracking() noexcept { have_track_ = false; }
   const Config& config() const noexcept { return config_; }
   int template_keypoints() const noexcept { return static_cast<int>(template_points_.size()); }
+  /// The template's features (template pixels; class_id = channel) and their rBRIEF rows.
+  const std::vector<cv::KeyPoint>& template_points() const noexcept { return template_points_; }
+  const cv::Mat& template_descriptors() const noexcept { return template_descriptors_; }
 
  private:
   static constexpr int kMaxChannels = 2;
-  static constexpr int kMinTemplateLevelPx = 64;  ///< smaller template levels are not used
+  static constexpr int kMinTemplateLevelPx = 32;  ///< smaller template levels are not used
   static constexpr float kChromaGain = 60.0f;   ///< C_lambda -> 8 bit: 128 + gain x C_lambda
   static constexpr float kChromaFloor = 8.0f;   ///< added to E so dark pixels do not blow up C_lambda
   core::Status prepare(const cv::Mat& image, bool rgb) noexcept;
@@ -146,6 +161,9 @@ class PlanarTargetLocator {
   void match_channels(bool guided, float radius_px) noexcept;
   core::Result<HomographyEstimate> homography_impl(const cv::Mat& image, bool rgb) noexcept;
   core::Result<Result> locate_impl(const cv::Mat& image, bool rgb) noexcept;
+  core::Status add_template_view(const cv::Mat& view, const cv::Matx23d& view_to_template, int max_keypoints,
+                                 std::vector<cv::KeyPoint>& points, cv::Mat& descriptors);
+  int template_rows() const noexcept;
   bool fit_and_refine(HomographyEstimate& est) noexcept;
   bool plausible(const HomographyEstimate& est) const noexcept;
   void predict(const cv::Matx33d& H) noexcept;
@@ -158,6 +176,7 @@ class PlanarTargetLocator {
   BinaryMatcher matcher_;
   // Template
   cv::Size template_size_;
+  cv::Size template_limit_;  ///< the template being configured (its features must fall inside)
   std::vector<cv::KeyPoint> template_points_;
   cv::Mat template_storage_;      ///< rows: descriptors of every channel
   cv::Mat template_descriptors_;  ///< view of the rows in use
