@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +21,7 @@
 
 #include "edgepose/est/planar_target/planar_target.hpp"
 #include "planar_target_bench_env.hpp"
+#include "planar_target_equal_grey.hpp"
 #include "planar_target_samples.hpp"
 
 namespace pt = edgepose::est::planar_target;
@@ -42,11 +44,13 @@ struct Outcome {
   double ambiguity = 0.0, sigma_r_deg = 0.0, reproj = 0.0;
 };
 
-enum class Condition { sharp, blur, noise, light, occlusion };
+enum class Condition { sharp, blur, motion, noise, light, occlusion, colour };
 const char* name(Condition c) {
   switch (c) {
     case Condition::sharp: return "sharp";
     case Condition::blur: return "blur 2.5px";
+    case Condition::motion: return "motion 9px";
+    case Condition::colour: return "equal-grey colour";
     case Condition::noise: return "noise s=8";
     case Condition::light: return "light x0.5+ramp";
     case Condition::occlusion: return "occl 30%";
@@ -91,22 +95,41 @@ cv::Mat render(const cv::Mat& tmpl, const Truth& truth, Condition cond, cv::RNG&
   if (cond == Condition::occlusion) {  // a flat grey card over 30 % of the target's area
     const int w = static_cast<int>(tmpl.cols * 0.55), h = static_cast<int>(tmpl.rows * 0.55);
     const cv::Rect card(rng.uniform(0, tmpl.cols - w), rng.uniform(0, tmpl.rows - h), w, h);
-    target(card).setTo(cv::Scalar(rng.uniform(40, 200)));
+    target(card).setTo(cv::Scalar::all(rng.uniform(40, 200)));
   }
-  cv::Mat img(720, 1280, CV_8UC1);
+  cv::Mat img(720, 1280, tmpl.type());  // grey, or BGR for the colour target
   rng.fill(img, cv::RNG::UNIFORM, 90, 150);
   cv::GaussianBlur(img, img, cv::Size(0, 0), 6.0);  // a soft, unstructured background
   cv::warpPerspective(target, img, kK * Rt * S, img.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
   cv::Mat f;
   img.convertTo(f, CV_32F);
   if (cond == Condition::blur) cv::GaussianBlur(f, f, cv::Size(0, 0), 2.5);
+  if (cond == Condition::motion) {
+    // Linear motion blur, 9 px in a random direction: a box along the segment, sampled every
+    // 1/8 px into a 13 x 13 kernel with bilinear weights, unit sum (built here, not by the code
+    // under test).
+    const double a = rng.uniform(0.0, M_PI);
+    cv::Mat k = cv::Mat::zeros(13, 13, CV_32F);
+    for (int i = 0; i < 72; ++i) {
+      const double t = 9.0 * ((i + 0.5) / 72.0 - 0.5);
+      const double x = 6.0 + t * std::cos(a), y = 6.0 + t * std::sin(a);
+      const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+      const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
+      k.at<float>(y0, x0) += (1 - fx) * (1 - fy) / 72.0f;
+      k.at<float>(y0, x0 + 1) += fx * (1 - fy) / 72.0f;
+      k.at<float>(y0 + 1, x0) += (1 - fx) * fy / 72.0f;
+      k.at<float>(y0 + 1, x0 + 1) += fx * fy / 72.0f;
+    }
+    cv::filter2D(f, f, -1, k);
+  }
   if (cond == Condition::light) {  // half the light, plus a left-to-right ramp of +60 grey levels
+    const int ch = f.channels();
     for (int y = 0; y < f.rows; ++y) {
       float* row = f.ptr<float>(y);
-      for (int x = 0; x < f.cols; ++x) row[x] = 0.5f * row[x] + 60.0f * static_cast<float>(x) / static_cast<float>(f.cols);
+      for (int x = 0; x < f.cols * ch; ++x) row[x] = 0.5f * row[x] + 60.0f * static_cast<float>(x / ch) / static_cast<float>(f.cols);
     }
   }
-  cv::Mat n(f.size(), CV_32F);
+  cv::Mat n(f.size(), f.type());
   rng.fill(n, cv::RNG::NORMAL, 0, cond == Condition::noise ? 8.0 : 2.0);
   f += n;
   cv::Mat out;
@@ -161,7 +184,7 @@ struct PlainOpenCv {
 
 struct Tally {
   int n = 0, correct = 0, precise = 0, wrong = 0, flagged = 0;
-  std::vector<double> t_pct, r_deg;
+  std::vector<double> t_pct, r_deg, ms;
   void add(const Truth& truth, const Outcome& o) {
     ++n;
     if (!o.found) return;
@@ -242,14 +265,16 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
       {"plain OpenCV ORB+RANSAC", [&](const cv::Mat& img) { return plain(img); }},
       {"ours orb", ours(pt::Detector::orb, pt::Deblur::off)},
       {"ours fast-hessian", ours(pt::Detector::fast_hessian, pt::Deblur::off)},
-      {"ours fast-hessian + deblur", ours(pt::Detector::fast_hessian, pt::Deblur::richardson_lucy)},
+      {"ours fast-hessian + RL", ours(pt::Detector::fast_hessian, pt::Deblur::richardson_lucy)},
+      {"ours fast-hessian + Wiener", ours(pt::Detector::fast_hessian, pt::Deblur::wiener)},
   };
   std::printf("%zu poses per condition (0.5-4 m, tilt 0-60 deg); correct: t <= 5 %% and R <= 5 deg;"
               " precise: <= 1 %% and <= 1 deg; wrong: status ok but outside 5 %% / 5 deg; ambig: status degenerate (tilt ambiguous)\n", poses.size());
-  std::printf("%-16s %-28s %8s %8s %6s %6s %9s %9s\n", "condition", "method", "correct", "precise", "wrong", "ambig", "med t %",
-              "med R deg");
+  std::printf("%-18s %-28s %8s %8s %6s %6s %9s %9s %7s\n", "condition", "method", "correct", "precise", "wrong", "ambig", "med t %",
+              "med R deg", "med ms");
   const char* only = std::getenv("EDGEPOSE_BENCH_ONLY");  // e.g. "sharp": that condition alone
-  for (Condition cond : {Condition::sharp, Condition::blur, Condition::noise, Condition::light, Condition::occlusion}) {
+  for (Condition cond : {Condition::sharp, Condition::blur, Condition::motion, Condition::noise, Condition::light,
+                         Condition::occlusion}) {
     if (only && std::string(only) != name(cond)) continue;
     std::vector<Tally> tallies(methods.size());
     cv::RNG rng(7);
@@ -258,17 +283,68 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
       const cv::Mat img = render(tmpl, truth, cond, rng);
       for (std::size_t m = 0; m < methods.size(); ++m) {
         const int before = tallies[m].correct, wrong_before = tallies[m].wrong;
-        tallies[m].add(truth, methods[m].run(img));
+        const auto t0 = std::chrono::steady_clock::now();
+        const Outcome o = methods[m].run(img);
+        tallies[m].ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+        tallies[m].add(truth, o);
         if (m == 2) by_pose += tallies[m].correct > before ? '+' : tallies[m].wrong > wrong_before ? 'X' : '.';
       }
     }
     if (std::getenv("EDGEPOSE_BENCH_VERBOSE")) std::printf("fast-hessian per pose (range-major, 8 per range): %s\n", by_pose.c_str());
     for (std::size_t m = 0; m < methods.size(); ++m) {
       const Tally& t = tallies[m];
-      std::printf("%-16s %-28s %7.0f%% %7.0f%% %6d %6d %9.2f %9.2f\n", name(cond), methods[m].label, 100.0 * t.correct / t.n,
-                  100.0 * t.precise / t.n, t.wrong, t.flagged, Tally::median(t.t_pct), Tally::median(t.r_deg));
+      std::printf("%-18s %-28s %7.0f%% %7.0f%% %6d %6d %9.2f %9.2f %7.1f\n", name(cond), methods[m].label, 100.0 * t.correct / t.n,
+                  100.0 * t.precise / t.n, t.wrong, t.flagged, Tally::median(t.t_pct), Tally::median(t.r_deg), Tally::median(t.ms));
     }
     EXPECT_EQ(tallies[0].n, static_cast<int>(poses.size()));
+  }
+
+  // The same-grey-different-colour target (shapes of random hue, luma all 120), rendered in
+  // colour: the grey pipeline refuses the template (too few features), the colour-invariant one
+  // learns it. Same poses, sensor noise sigma 2 per channel.
+  if (only && std::string(only) != name(Condition::colour)) return;
+  const cv::Mat colour = edgepose::test::equal_grey_target(7);
+  PlainOpenCv plain_colour(colour);
+  auto colour_run = [&](pt::ColourModel model) -> std::function<Outcome(const cv::Mat&)> {
+    pt::PlanarTargetLocator::Config c;
+    c.tracking = false;
+    c.preprocess.colour = model;
+    apply_env(c);
+    auto loc = std::make_shared<pt::PlanarTargetLocator>(c, pt::PlanarTargetLocator::Capacity{});
+    if (!loc->configure_template(colour).has_value()) return [](const cv::Mat&) { return Outcome{}; };  // refused
+    EXPECT_TRUE(loc->configure_target(kW, kH, cam).has_value());
+    return [loc](const cv::Mat& img) {
+      Outcome o;
+      auto r = loc->locate(img);
+      if (r && r->found) {
+        o.found = true;
+        o.T = r->T_cam_target;
+        o.ambiguous = r->status == edgepose::core::PoseStatus::degenerate;
+      }
+      return o;
+    };
+  };
+  std::vector<Method> colour_methods = {
+      {"plain OpenCV ORB+RANSAC", [&](const cv::Mat& img) { return plain_colour(img); }},
+      {"ours fast-hessian grey", colour_run(pt::ColourModel::grey)},
+      {"ours fast-hessian invariant", colour_run(pt::ColourModel::geusebroek_e)},
+  };
+  std::vector<Tally> tallies(colour_methods.size());
+  cv::RNG rng(7);
+  for (const Truth& truth : poses) {
+    const cv::Mat img = render(colour, truth, Condition::colour, rng);
+    for (std::size_t m = 0; m < colour_methods.size(); ++m) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const Outcome o = colour_methods[m].run(img);
+      tallies[m].ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      tallies[m].add(truth, o);
+    }
+  }
+  for (std::size_t m = 0; m < colour_methods.size(); ++m) {
+    const Tally& t = tallies[m];
+    std::printf("%-18s %-28s %7.0f%% %7.0f%% %6d %6d %9.2f %9.2f %7.1f\n", name(Condition::colour), colour_methods[m].label,
+                100.0 * t.correct / t.n, 100.0 * t.precise / t.n, t.wrong, t.flagged, Tally::median(t.t_pct),
+                Tally::median(t.r_deg), Tally::median(t.ms));
   }
 }
 

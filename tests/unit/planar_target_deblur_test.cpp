@@ -106,8 +106,69 @@ TEST_F(PlanarTargetDeblur, RichardsonLucyRecoversInliersOnBlurredViews) {
   auto r = locator.locate_homography(view(tmpl_, 1.5, 0.0, 4));
   ASSERT_TRUE(r && r->found);
   EXPECT_FALSE(r->deblurred);
-  // Wiener is not built: a clear refusal, not a silent fallback.
+  // ... and so by the Wiener option.
   config.preprocess.deblur = pt::Deblur::wiener;
   pt::PlanarTargetLocator wiener(config, {});
-  EXPECT_EQ(wiener.configure_template(tmpl_).error().code, edgepose::core::Errc::unsupported);
+  ASSERT_TRUE(wiener.configure_template(tmpl_).has_value());
+  auto w = wiener.locate_homography(view(tmpl_, 1.5, 0.0, 4));
+  ASSERT_TRUE(w && w->found);
+  EXPECT_FALSE(w->deblurred);
+}
+
+namespace {
+// Linear motion blur of `length` px along `angle_deg`, built here (not by the code under test):
+// the segment sampled every 1/8 px with bilinear weights into a kernel of unit sum.
+cv::Mat motion_blur(const cv::Mat& img, double length, double angle_deg) {
+  const int half = static_cast<int>(std::ceil(length / 2)) + 2;
+  cv::Mat k = cv::Mat::zeros(2 * half + 1, 2 * half + 1, CV_32F);
+  const int n = static_cast<int>(length * 8);
+  const double a = angle_deg * M_PI / 180.0;
+  for (int i = 0; i < n; ++i) {
+    const double t = length * ((i + 0.5) / n - 0.5);
+    const double x = half + t * std::cos(a), y = half + t * std::sin(a);
+    const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+    const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
+    const float w = 1.0f / static_cast<float>(n);
+    k.at<float>(y0, x0) += (1 - fx) * (1 - fy) * w;
+    k.at<float>(y0, x0 + 1) += fx * (1 - fy) * w;
+    k.at<float>(y0 + 1, x0) += (1 - fx) * fy * w;
+    k.at<float>(y0 + 1, x0 + 1) += fx * fy * w;
+  }
+  cv::Mat out;
+  cv::filter2D(img, out, -1, k, cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
+  return out;
+}
+double angle_gap_deg(double a, double b) {  // directions mod 180
+  const double d = std::fmod(std::abs(a - b), 180.0);
+  return std::min(d, 180.0 - d);
+}
+}  // namespace
+
+// The cepstral motion estimate against motion blurs applied here: length within 1.5 px,
+// direction within 8 deg; a sharp view gives none, a Gaussian blur a Gaussian kernel.
+TEST_F(PlanarTargetDeblur, MotionEstimateFindsLengthAndDirection) {
+  pt::WienerDeblur wiener({}, {}, 1280, 720);
+  const cv::Mat sharp = view(tmpl_, 1.2, 0.0, 3);
+  EXPECT_EQ(wiener.estimate(sharp).kind, pt::BlurKernel::Kind::none) << "score " << wiener.last_score();
+  EXPECT_EQ(wiener.estimate(view(tmpl_, 1.2, 2.5, 3)).kind, pt::BlurKernel::Kind::gaussian) << "score " << wiener.last_score();
+  for (auto [len, ang] : {std::pair{9.0, 0.0}, {9.0, 30.0}, {12.0, 100.0}, {6.0, 135.0}}) {
+    cv::Mat blurred = motion_blur(view(tmpl_, 1.2, 0.0, 0), len, ang);
+    cv::Mat noise(blurred.size(), CV_16SC1);
+    cv::RNG(5).fill(noise, cv::RNG::NORMAL, 0, 2);
+    cv::add(blurred, noise, blurred, cv::noArray(), CV_8U);
+    const pt::BlurKernel k = wiener.estimate(blurred);
+    std::printf("motion %.0f px at %.0f deg: estimated kind %d, %.1f px at %.1f deg (score %.1f)\n", len, ang,
+                static_cast<int>(k.kind), k.length_px, k.angle_deg, wiener.last_score());
+    EXPECT_EQ(k.kind, pt::BlurKernel::Kind::motion);
+    EXPECT_NEAR(k.length_px, len, 1.5);
+    EXPECT_LT(angle_gap_deg(k.angle_deg, ang), 8.0);
+    // Deconvolution brings the image closer to the sharp one (RMS over the target's interior).
+    cv::Mat out;
+    ASSERT_TRUE(wiener.deconvolve(blurred, k, out).has_value());
+    const cv::Rect inner(400, 200, 480, 320);
+    const double before = cv::norm(blurred(inner), sharp(inner), cv::NORM_L2) / std::sqrt(inner.area());
+    const double after = cv::norm(out(inner), sharp(inner), cv::NORM_L2) / std::sqrt(inner.area());
+    std::printf("  RMS to the sharp view: blurred %.1f, Wiener %.1f grey levels\n", before, after);
+    EXPECT_LT(after, 0.9 * before);
+  }
 }

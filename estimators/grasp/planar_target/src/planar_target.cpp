@@ -42,6 +42,10 @@ PlanarTargetLocator::PlanarTargetLocator(const Config& config, const Capacity& c
   if (config_.preprocess.deblur == Deblur::richardson_lucy) {
     deblur_ = std::make_unique<GaussianDeblur>(config_.preprocess.deblur_params, capacity.max_width, capacity.max_height);
     for (cv::Mat& c : deblur_buf_) c.create(capacity.max_height, capacity.max_width, CV_8UC1);
+  } else if (config_.preprocess.deblur == Deblur::wiener) {
+    wiener_ = std::make_unique<WienerDeblur>(config_.preprocess.wiener_params, config_.preprocess.deblur_params,
+                                             capacity.max_width, capacity.max_height);
+    for (cv::Mat& c : deblur_buf_) c.create(capacity.max_height, capacity.max_width, CV_8UC1);
   }
   image_points_.reserve(n_image);
   scratch_points_.reserve(static_cast<std::size_t>(capacity.max_keypoints));
@@ -118,6 +122,7 @@ core::Status PlanarTargetLocator::detect_describe(const cv::Rect& window, std::v
   points.clear();
   int total = 0;
   blur_sigma_px_ = 0.0f;
+  kernel_ = BlurKernel{};
   deblurred_ = false;
   const cv::Point2f offset(static_cast<float>(window.x), static_cast<float>(window.y));
   for (int c = 0; c < kMaxChannels; ++c) {
@@ -130,6 +135,17 @@ core::Status PlanarTargetLocator::detect_describe(const cv::Rect& window, std::v
       if (blur_sigma_px_ >= deblur_->config().min_sigma_px) {
         cv::Mat out(window.height, window.width, CV_8UC1, deblur_buf_[static_cast<std::size_t>(c)].data);
         EDGEPOSE_TRY(deblur_->deconvolve(sub, blur_sigma_px_, out));
+        sub = out;
+        deblurred_ = true;
+      }
+    } else if (wiener_) {
+      if (c == 0) {
+        kernel_ = wiener_->estimate(sub);
+        blur_sigma_px_ = kernel_.sigma_px;
+      }
+      if (kernel_.kind != BlurKernel::Kind::none) {
+        cv::Mat out(window.height, window.width, CV_8UC1, deblur_buf_[static_cast<std::size_t>(c)].data);
+        EDGEPOSE_TRY(wiener_->deconvolve(sub, kernel_, out));
         sub = out;
         deblurred_ = true;
       }
@@ -229,9 +245,6 @@ core::Status PlanarTargetLocator::add_template_view(const cv::Mat& view, const c
 core::Status PlanarTargetLocator::configure_template(const cv::Mat& template_image) noexcept {
   have_template_ = false;
   have_track_ = false;
-  if (config_.preprocess.deblur == Deblur::wiener) {
-    return core::fail(core::make_error(core::Errc::unsupported, kWhere, "Wiener deblurring is not built yet (use richardson_lucy)"));
-  }
   if (template_image.empty()) return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "empty template"));
   template_limit_ = template_image.size();
   // A template pyramid (configure time, allocations allowed): features found on the template
@@ -459,6 +472,8 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homog
     if (window.width >= 64 && window.height >= 64) {
       EDGEPOSE_TRY(detect_describe(window, image_points_, image_storage_, image_descriptors_, image_ranges_));
       est.blur_sigma_px = blur_sigma_px_;
+      est.motion_blur_px = kernel_.length_px;
+      est.motion_angle_deg = kernel_.angle_deg;
       est.deblurred = deblurred_;
       predict(last_H_);
       match_channels(true, config_.track_radius_px);
@@ -477,6 +492,8 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homog
   EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, image.cols, image.rows), image_points_, image_storage_,
                                image_descriptors_, image_ranges_));
   est.blur_sigma_px = blur_sigma_px_;
+  est.motion_blur_px = kernel_.length_px;
+  est.motion_angle_deg = kernel_.angle_deg;
   est.deblurred = deblurred_;
   match_channels(false, 0.0f);
   est.keypoints = static_cast<int>(image_points_.size());

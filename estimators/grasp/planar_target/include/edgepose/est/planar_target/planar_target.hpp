@@ -19,6 +19,7 @@
 #include "edgepose/est/planar_target/camera_intrinsics.hpp"
 #include "edgepose/est/planar_target/deblur.hpp"
 #include "edgepose/est/planar_target/fast_hessian.hpp"
+#include "edgepose/est/planar_target/wiener_deblur.hpp"
 
 namespace edgepose::est::planar_target {
 
@@ -29,7 +30,8 @@ enum class Detector : std::uint8_t {
 
 /// Deblurring before detection: `richardson_lucy` estimates a Gaussian defocus blur on each
 /// detection window and deconvolves when it exceeds DeblurConfig::min_sigma_px (GaussianDeblur);
-/// `wiener` is a planned plug-in point (configure_template() answers `unsupported`).
+/// `wiener` estimates a linear motion blur (cepstrum) or else a Gaussian defocus and applies a
+/// Wiener filter (WienerDeblur). Both skip sharp windows.
 enum class Deblur : std::uint8_t { off, wiener, richardson_lucy };
 /// What the detector sees: `grey` (BT.601 luma, one channel) or `geusebroek_e`: the Gaussian
 /// colour model's intensity E and the invariant C_lambda = E_lambda / E (two channels, each
@@ -40,6 +42,7 @@ enum class ColourModel : std::uint8_t { grey, geusebroek_e };
 struct PreprocessConfig {
   Deblur deblur = Deblur::off;
   DeblurConfig deblur_params;
+  WienerConfig wiener_params;
   ColourModel colour = ColourModel::grey;
 };
 
@@ -104,7 +107,9 @@ class PlanarTargetLocator {
     int inliers = 0;                 ///< after guided refinement
     double inlier_ratio = 0.0;
     double homography_rms_px = 0.0;  ///< over the inliers
-    float blur_sigma_px = 0.0f;      ///< estimated defocus (Deblur::richardson_lucy only)
+    float blur_sigma_px = 0.0f;      ///< estimated defocus (Deblur::richardson_lucy, or wiener's gaussian)
+    float motion_blur_px = 0.0f;     ///< Deblur::wiener: estimated motion length (0: none found)
+    float motion_angle_deg = 0.0f;   ///< and its direction
     bool deblurred = false;          ///< the detector saw the deconvolved image
   };
   struct Result {
@@ -123,7 +128,7 @@ class PlanarTargetLocator {
   PlanarTargetLocator(const Config& config, const Capacity& capacity);
 
   /// Learns the template (8-bit grey or BGR). Errors: invalid_argument (empty, larger than the
-  /// capacity, fewer than min_template_keypoints features), unsupported (preprocessing not built).
+  /// capacity, fewer than min_template_keypoints features).
   core::Status configure_template(const cv::Mat& template_image) noexcept;
   /// The target's metric size (the template's full width and height) and the camera.
   /// Errors: invalid_argument (non-positive size, camera without a valid size).
@@ -193,7 +198,9 @@ class PlanarTargetLocator {
   std::array<cv::Mat, kMaxChannels> channel_buf_;  ///< capacity-sized 8-bit planes
   std::array<cv::Mat, kMaxChannels> channels_;     ///< views of the current image's size
   std::unique_ptr<GaussianDeblur> deblur_;         ///< only with Deblur::richardson_lucy
-  std::array<cv::Mat, kMaxChannels> deblur_buf_;   ///< its capacity-sized outputs
+  std::unique_ptr<WienerDeblur> wiener_;           ///< only with Deblur::wiener
+  BlurKernel kernel_;                              ///< wiener's estimate for the current window
+  std::array<cv::Mat, kMaxChannels> deblur_buf_;   ///< the deblurred planes, capacity-sized
   float blur_sigma_px_ = 0.0f;
   bool deblurred_ = false;
   int n_channels_ = 1;
