@@ -111,7 +111,9 @@ TEST_F(PlanarTargetDeblur, RichardsonLucyRecoversInliersOnBlurredViews) {
   pt::PlanarTargetLocator wiener(config, {});
   ASSERT_TRUE(wiener.configure_template(tmpl_).has_value());
   auto w = wiener.locate_homography(view(tmpl_, 1.5, 0.0, 4));
-  ASSERT_TRUE(w && w->found);
+  ASSERT_TRUE(w.has_value());
+  ASSERT_TRUE(w->found) << "motion " << w->motion_blur_px << " px, sigma " << w->blur_sigma_px << ", deblurred "
+                        << w->deblurred << ", " << w->inliers << " inliers";
   EXPECT_FALSE(w->deblurred);
 }
 
@@ -149,7 +151,11 @@ double angle_gap_deg(double a, double b) {  // directions mod 180
 TEST_F(PlanarTargetDeblur, MotionEstimateFindsLengthAndDirection) {
   pt::WienerDeblur wiener({}, {}, 1280, 720);
   const cv::Mat sharp = view(tmpl_, 1.2, 0.0, 3);
-  EXPECT_EQ(wiener.estimate(sharp).kind, pt::BlurKernel::Kind::none) << "score " << wiener.last_score();
+  for (double d : {0.9, 1.2, 1.5, 2.0, 2.5, 3.5}) {
+    const pt::BlurKernel k = wiener.estimate(view(tmpl_, d, 0.0, 3));
+    std::printf("sharp view at %.1f m: cepstral score %.1f\n", d, wiener.last_score());
+    EXPECT_EQ(k.kind, pt::BlurKernel::Kind::none) << d << " m: " << k.length_px << " px";
+  }
   EXPECT_EQ(wiener.estimate(view(tmpl_, 1.2, 2.5, 3)).kind, pt::BlurKernel::Kind::gaussian) << "score " << wiener.last_score();
   for (auto [len, ang] : {std::pair{9.0, 0.0}, {9.0, 30.0}, {12.0, 100.0}, {6.0, 135.0}}) {
     cv::Mat blurred = motion_blur(view(tmpl_, 1.2, 0.0, 0), len, ang);

@@ -129,7 +129,9 @@ core::Status PlanarTargetLocator::detect_describe(const cv::Rect& window, std::v
     ranges[static_cast<std::size_t>(c)] = cv::Range(total, total);
     if (c >= n_channels_) continue;
     cv::Mat sub = channels_[static_cast<std::size_t>(c)](window);
-    if (deblur_) {
+    if (learning_template_) {
+      // The template is the sharp reference (its tilted views are blurred on purpose): as is.
+    } else if (deblur_) {
       // The blur is a property of the optics: estimate it on the intensity channel, apply to all.
       if (c == 0) blur_sigma_px_ = deblur_->estimate_sigma(sub);
       if (blur_sigma_px_ >= deblur_->config().min_sigma_px) {
@@ -255,6 +257,11 @@ core::Status PlanarTargetLocator::configure_template(const cv::Mat& template_ima
   std::vector<cv::KeyPoint> all_points;
   cv::Mat all_descriptors;
   const int n_tilt = std::max(0, config_.template_tilt_views);
+  learning_template_ = true;
+  struct Done {
+    bool& flag;
+    ~Done() { flag = false; }
+  } done{learning_template_};
   try {
     for (int view = 0; view <= n_tilt; ++view) {
       cv::Mat view_image = template_image;

@@ -203,6 +203,7 @@ class PlanarTargetLocator {
   std::array<cv::Mat, kMaxChannels> deblur_buf_;   ///< the deblurred planes, capacity-sized
   float blur_sigma_px_ = 0.0f;
   bool deblurred_ = false;
+  bool learning_template_ = false;  ///< configure_template() is running: no deblurring
   int n_channels_ = 1;
   std::vector<cv::KeyPoint> image_points_;
   std::vector<cv::KeyPoint> scratch_points_;

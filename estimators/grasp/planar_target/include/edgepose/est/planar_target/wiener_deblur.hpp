@@ -15,7 +15,9 @@ namespace edgepose::est::planar_target {
 struct WienerConfig {
   float min_motion_px = 3.0f;      ///< shorter motion blur counts as sharp
   float max_motion_px = 40.0f;     ///< the cepstrum is searched out to this length
-  float min_peak_score = 5.0f;     ///< cepstral minimum, in robust sigmas below the annulus median
+  /// The cepstral peak, in robust sigmas below its ring (unit test: sharp graf views 4.4-8.2,
+  /// motion blurs of 6-12 px 12.3-20.4).
+  float min_peak_score = 10.0f;
   float noise_to_signal = 0.01f;   ///< Wiener's K = S_noise / S_image, constant over frequency
   int block_px = 128;              ///< power-spectrum blocks averaged for the estimate (Welch)
 };
