@@ -42,28 +42,38 @@ BlurKernel WienerDeblur::estimate(const cv::Mat& grey) noexcept {
     return k;
   }
   try {
-    // Welch: the power spectrum averaged over half-overlapping, Hann-windowed, mean-free blocks
-    // (at most 48, spread over the image) steadies the ripple against the scene's own spectrum.
-    power_.setTo(0.0f);
+    // Welch: the power spectrum averaged over Hann-windowed, mean-free blocks on a half-
+    // overlapping grid; only the most textured ones (largest standard deviation) vote, so a
+    // small target on a plain background still sets the estimate.
     const int step = b / 2;
     const int nx = (grey.cols - b) / step + 1, ny = (grey.rows - b) / step + 1;
-    const int stride = std::max(1, static_cast<int>(std::ceil(std::sqrt(nx * ny / 48.0))));
-    int blocks = 0;
-    for (int by = 0; by < ny; by += stride) {
-      for (int bx = 0; bx < nx; bx += stride) {
-        grey(cv::Rect(bx * step, by * step, b, b)).convertTo(block_, CV_32F);
-        const double mean = cv::mean(block_)[0];
-        if (cv::norm(block_, cv::NORM_L1) <= 0.0) continue;
-        block_ -= mean;
-        cv::multiply(block_, hann_, block_);
-        cv::dft(block_, block_f_, cv::DFT_COMPLEX_OUTPUT);  // allocation boundary
-        for (int y = 0; y < b; ++y) {
-          const cv::Vec2f* f = block_f_.ptr<cv::Vec2f>(y);
-          float* p = power_.ptr<float>(y);
-          for (int x = 0; x < b; ++x) p[x] += f[x][0] * f[x][0] + f[x][1] * f[x][1];
-        }
-        ++blocks;
+    std::size_t candidates = 0;
+    for (int by = 0; by < ny; ++by) {
+      for (int bx = 0; bx < nx && candidates < texture_.size(); ++bx) {
+        cv::Scalar mean, sd;
+        cv::meanStdDev(grey(cv::Rect(bx * step, by * step, b, b)), mean, sd);
+        texture_[candidates++] = {static_cast<float>(sd[0]), by * nx + bx};
       }
+    }
+    const std::size_t use = std::min(candidates, static_cast<std::size_t>(std::max(1, config_.blocks)));
+    std::partial_sort(texture_.begin(), texture_.begin() + static_cast<std::ptrdiff_t>(use),
+                      texture_.begin() + static_cast<std::ptrdiff_t>(candidates),
+                      [](const Texture& x, const Texture& y) { return x.sd > y.sd; });
+    power_.setTo(0.0f);
+    int blocks = 0;
+    for (std::size_t i = 0; i < use; ++i) {
+      if (!(texture_[i].sd > 0.0f)) break;
+      const int bx = texture_[i].index % nx, by = texture_[i].index / nx;
+      grey(cv::Rect(bx * step, by * step, b, b)).convertTo(block_, CV_32F);
+      block_ -= cv::mean(block_)[0];
+      cv::multiply(block_, hann_, block_);
+      cv::dft(block_, block_f_, cv::DFT_COMPLEX_OUTPUT);  // allocation boundary
+      for (int y = 0; y < b; ++y) {
+        const cv::Vec2f* f = block_f_.ptr<cv::Vec2f>(y);
+        float* p = power_.ptr<float>(y);
+        for (int x = 0; x < b; ++x) p[x] += f[x][0] * f[x][0] + f[x][1] * f[x][1];
+      }
+      ++blocks;
     }
     if (blocks == 0) return k;
     // Cepstrum: IDFT of log power (mean removed).

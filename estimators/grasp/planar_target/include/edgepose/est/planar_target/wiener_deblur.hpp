@@ -20,6 +20,7 @@ struct WienerConfig {
   float min_peak_score = 10.0f;
   float noise_to_signal = 0.01f;   ///< Wiener's K = S_noise / S_image, constant over frequency
   int block_px = 128;              ///< power-spectrum blocks averaged for the estimate (Welch)
+  int blocks = 16;                 ///< the most textured blocks that vote
 };
 
 /// The blur the estimate found. kind none: sharp, nothing to do.
@@ -40,7 +41,8 @@ class WienerDeblur {
   /// has spectral zeros every 1/L along theta, so log|G| of the block-averaged power spectrum has
   /// a periodic ripple whose inverse transform shows a deep negative peak at (L cos theta,
   /// L sin theta). Without such a peak: Gaussian defocus of GaussianDeblur::estimate_sigma if it
-  /// reaches DeblurConfig::min_sigma_px, else none.
+  /// reaches DeblurConfig::min_sigma_px, else none. The `blocks` most textured blocks vote
+  /// (Welch average); the peak is scored by its radial second difference against its ring.
   BlurKernel estimate(const cv::Mat& grey) noexcept;
 
   /// Wiener deconvolution F = conj(H) G / (|H|^2 + K) on the image padded by reflection (so the
@@ -74,6 +76,11 @@ class WienerDeblur {
   std::array<float, kDirections> ring_{};  ///< one cepstral ring, radial second differences
   std::array<float, kDirections> dev_{};
   float last_score_ = 0.0f;
+  struct Texture {
+    float sd;
+    int index;
+  };
+  std::array<Texture, 1024> texture_{};  ///< candidate blocks (1920 x 1080: 29 x 16 = 464)
 };
 
 }  // namespace edgepose::est::planar_target
