@@ -82,6 +82,27 @@ TEST_F(TargetCli, JsonPoseOfARenderedViewAndNoPoseWithoutTheTarget) {
   EXPECT_TRUE(missing["T"].is_null()) << line;  // never a pose
 }
 
+// --deblur wiener on a view smeared horizontally by 9 px (cv::blur with a 9 x 1 box: the truth):
+// the JSON line reports the motion it estimated, that it deconvolved, and the pose.
+TEST_F(TargetCli, WienerReportsTheMotionBlur) {
+  const cv::Matx33d Rt(1, 0, 0.0, 0, 1, 0.0, 0, 0, 1.5);
+  const cv::Matx33d S(0.001, 0, -0.4, 0, 0.001, -0.32, 0, 0, 1);
+  const cv::Mat tmpl = cv::imread(tmpl_, cv::IMREAD_GRAYSCALE);
+  cv::Mat view(720, 1280, CV_8UC1, cv::Scalar(120));
+  cv::warpPerspective(tmpl, view, kK * Rt * S, view.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+  cv::blur(view, view, cv::Size(9, 1));
+  ASSERT_TRUE(cv::imwrite(dir_ + "/smeared.png", view));
+  auto args = base();
+  args.insert(args.end(), {dir_ + "/smeared.png", "--deblur", "wiener", "--json"});
+  const CliResult r = run_cli(args, 60000);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j["found"].get<bool>()) << r.out;
+  EXPECT_TRUE(j["deblurred"].get<bool>()) << r.out;
+  EXPECT_NEAR(j["motion_blur_px"].get<double>(), 9.0, 1.5) << r.out;
+  EXPECT_NEAR(j["T"][2][3].get<double>(), 1.5, 0.015) << r.out;  // <= 1 % of range
+}
+
 // A real photograph: OpenCV's box.png template in box_in_scene.png (the scene of its
 // feature-homography tutorial; no ground-truth pose ships with it). Both detectors must find it,
 // fit it to under 2 px RMS, and agree with each other on where it is.
@@ -124,7 +145,7 @@ TEST_F(TargetCli, BadInputsAreOneLineUsageErrors) {
   a.insert(a.end(), {"--colour", "hsv", img});
   one_line(run_cli(a), "--colour");
   a = base();
-  a.insert(a.end(), {"--deblur", "wiener", img});
+  a.insert(a.end(), {"--deblur", "lucy", img});
   one_line(run_cli(a), "--deblur");
   one_line(run_cli(base()), "IMAGE");
   // A missing intrinsics file.

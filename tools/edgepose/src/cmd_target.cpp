@@ -26,7 +26,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: edgepose target locate --template T.png --target-size-m W H --camera K.yaml IMAGE...\n"
     "                              [--detector fast-hessian|orb] [--colour grey|invariant]\n"
-    "                              [--deblur off|rl] [--no-tracking] [--json]\n\n"
+    "                              [--deblur off|rl|wiener] [--no-tracking] [--json]\n\n"
     "Finds the template (a flat textured target of W x H metres, the template's full extent) in each\n"
     "image and prints its pose. K.yaml is OpenCV FileStorage YAML (camera_matrix,\n"
     "distortion_coefficients, image_width, image_height); every image must have that size.\n"
@@ -38,7 +38,8 @@ constexpr const char* kUsage =
     "--colour invariant: detect on the Gaussian colour model's E and E_lambda/E channels (colour\n"
     "images), so regions of equal grey but different colour stay distinct; default grey.\n"
     "--deblur rl: estimate the defocus blur of each search window and, when it exceeds 1.2 px,\n"
-    "Richardson-Lucy deconvolve it before detection; default off.\n"
+    "Richardson-Lucy deconvolve it before detection; --deblur wiener: estimate a linear motion\n"
+    "blur (cepstrum) or else the defocus, and Wiener-deconvolve; both skip sharp images; default off.\n"
     "Bad arguments, an unreadable or featureless template, a missing K.yaml or an image of the\n"
     "wrong size or format: one line, exit 2.";
 
@@ -102,7 +103,9 @@ std::string parse(int argc, char** argv, LocateArgs& a) {
   if (a.camera_path.empty()) return "--camera K.yaml is required";
   if (a.detector != "fast-hessian" && a.detector != "orb") return "--detector must be fast-hessian or orb, not '" + a.detector + "'";
   if (a.colour != "grey" && a.colour != "invariant") return "--colour must be grey or invariant, not '" + a.colour + "'";
-  if (a.deblur != "off" && a.deblur != "rl") return "--deblur must be off or rl, not '" + a.deblur + "'";
+  if (a.deblur != "off" && a.deblur != "rl" && a.deblur != "wiener") {
+    return "--deblur must be off, rl or wiener, not '" + a.deblur + "'";
+  }
   if (a.images.empty()) return "expected at least one IMAGE";
   return {};
 }
@@ -153,6 +156,7 @@ int locate(const LocateArgs& a) {
   config.tracking = a.tracking;
   if (a.colour == "invariant") config.preprocess.colour = pt::ColourModel::geusebroek_e;
   if (a.deblur == "rl") config.preprocess.deblur = pt::Deblur::richardson_lucy;
+  if (a.deblur == "wiener") config.preprocess.deblur = pt::Deblur::wiener;
   pt::PlanarTargetLocator::Capacity capacity;
   capacity.max_width = std::max({camera->width, tmpl.cols, 64});
   capacity.max_height = std::max({camera->height, tmpl.rows, 64});
@@ -181,6 +185,7 @@ int locate(const LocateArgs& a) {
           .add_raw("reproj_px", r->found ? std::to_string(r->reproj_px) : "null")
           .add("ms", ms).add("tracked", r->homography.tracked);
       if (a.deblur != "off") j.add("blur_sigma_px", static_cast<double>(r->homography.blur_sigma_px)).add("deblurred", r->homography.deblurred);
+      if (a.deblur == "wiener") j.add("motion_blur_px", static_cast<double>(r->homography.motion_blur_px));
       std::puts(j.str().c_str());
     } else if (r->found) {
       const auto& T = r->T_cam_target;
