@@ -47,6 +47,10 @@ PlanarTargetLocator::PlanarTargetLocator(const Config& config, const Capacity& c
                                              capacity.max_width, capacity.max_height);
     for (cv::Mat& c : deblur_buf_) c.create(capacity.max_height, capacity.max_width, CV_8UC1);
   }
+  if (config_.fine_upsample) {
+    const int side = 2 * (config_.fine_max_px + 2 * config_.fine_margin_px) + 4;
+    for (cv::Mat& c : fine_buf_) c.create(side, side, CV_8UC1);
+  }
   image_points_.reserve(n_image);
   scratch_points_.reserve(static_cast<std::size_t>(capacity.max_keypoints));
   image_storage_.create(static_cast<int>(n_image), 32, CV_8UC1);
@@ -380,6 +384,9 @@ bool PlanarTargetLocator::fit_and_refine(HomographyEstimate& est) noexcept {
                                    config_.usac_max_iterations, config_.usac_confidence);
     if (H.empty()) return false;
     cv::Matx33d Hx(H);
+    // Kept on failure too: the fine pass starts from it.
+    est.H_image_template = Hx;
+    est.inliers = cv::countNonZero(mask_);
     float radius = config_.refine_radius_px;
     for (int pass = 0; pass < config_.refine_iterations; ++pass) {
       predict(Hx);
@@ -505,7 +512,40 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homog
   match_channels(false, 0.0f);
   est.keypoints = static_cast<int>(image_points_.size());
   est.matches = static_cast<int>(matches_.size());
-  if (fit_and_refine(est) && plausible(est)) {
+  const bool coarse_ok = fit_and_refine(est) && plausible(est);
+  if (!coarse_ok || est.corners_px[0] == est.corners_px[2]) quad_of(est);
+  if (config_.fine_upsample && est.inliers >= config_.fine_min_inliers && small_quad(est, image.size())) {
+    // Coarse to fine: a far target (<= fine_max_px across) is searched again in its window
+    // upsampled 2x, where its small texture reaches the detector's scales and rBRIEF's patch;
+    // matching is guided by the coarse homography. The better of the two is kept.
+    HomographyEstimate coarse = est;
+    HomographyEstimate fine;
+    fine.blur_sigma_px = est.blur_sigma_px;
+    fine.motion_blur_px = est.motion_blur_px;
+    fine.motion_angle_deg = est.motion_angle_deg;
+    if (fine_pass(est.H_image_template, image.size(), fine) && (!coarse_ok || fine.inliers > coarse.inliers)) {
+      fine.fine = true;
+      est = fine;
+      est.found = true;
+      last_H_ = est.H_image_template;
+      have_track_ = true;
+      return est;
+    }
+    if (coarse_ok) {
+      // The fine pass overwrote the inliers: redo the coarse fit (rare: the fine one was weaker).
+      EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, image.cols, image.rows), image_points_, image_storage_,
+                                   image_descriptors_, image_ranges_));
+      match_channels(false, 0.0f);
+      est = coarse;
+      if (!fit_and_refine(est) || !plausible(est)) {
+        est.found = false;
+        return est;
+      }
+    } else {
+      est = coarse;
+    }
+  }
+  if (coarse_ok) {
     est.found = true;
     last_H_ = est.H_image_template;
     have_track_ = true;
@@ -513,6 +553,71 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homog
     est.found = false;
   }
   return est;
+}
+
+void PlanarTargetLocator::quad_of(HomographyEstimate& est) const noexcept {
+  const float w = static_cast<float>(template_size_.width);
+  const float h = static_cast<float>(template_size_.height);
+  const cv::Matx33d& H = est.H_image_template;
+  est.corners_px = {apply(H, {0, 0}), apply(H, {w, 0}), apply(H, {w, h}), apply(H, {0, h})};
+}
+
+bool PlanarTargetLocator::small_quad(const HomographyEstimate& est, cv::Size image) const noexcept {
+  float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
+  for (const cv::Point2f& p : est.corners_px) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+    x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y);
+  }
+  const float side = std::max(x1 - x0, y1 - y0);
+  return side >= 16.0f && side <= static_cast<float>(config_.fine_max_px) && x1 > 0 && y1 > 0 &&
+         x0 < static_cast<float>(image.width) && y0 < static_cast<float>(image.height);
+}
+
+// The window around the coarse quad (+ fine_margin_px), upsampled 2x into the fine planes,
+// detected and described there; keypoints mapped back to image pixels; guided matching within
+// track_radius_px of the coarse prediction; fit and refine as usual.
+bool PlanarTargetLocator::fine_pass(const cv::Matx33d& H, cv::Size image, HomographyEstimate& est) noexcept {
+  HomographyEstimate probe;
+  probe.H_image_template = H;
+  quad_of(probe);
+  float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
+  for (const cv::Point2f& p : probe.corners_px) {
+    x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y);
+  }
+  const float m = static_cast<float>(config_.fine_margin_px);
+  const cv::Rect window = cv::Rect(cv::Point(static_cast<int>(x0 - m), static_cast<int>(y0 - m)),
+                                   cv::Point(static_cast<int>(x1 + m), static_cast<int>(y1 + m))) &
+                          cv::Rect(0, 0, image.width, image.height);
+  const cv::Size up(2 * window.width, 2 * window.height);
+  if (window.width < 16 || window.height < 16 || up.width > fine_buf_[0].cols || up.height > fine_buf_[0].rows) return false;
+  // Upsample each channel into the fine planes and detect there: channels_ point at them for
+  // the call, then back at the frame's planes.
+  const std::array<cv::Mat, kMaxChannels> frame = channels_;
+  try {
+    for (int c = 0; c < n_channels_; ++c) {
+      const auto k = static_cast<std::size_t>(c);
+      channels_[k] = cv::Mat(up.height, up.width, CV_8UC1, fine_buf_[k].data);
+      cv::resize(frame[k](window), channels_[k], up, 0, 0, cv::INTER_LINEAR);  // allocation boundary
+    }
+  } catch (const cv::Exception&) {
+    channels_ = frame;
+    return false;
+  }
+  const core::Status detected = detect_describe(cv::Rect(0, 0, up.width, up.height), image_points_, image_storage_,
+                                                image_descriptors_, image_ranges_);
+  channels_ = frame;
+  if (!detected) return false;
+  const cv::Point2f offset(static_cast<float>(window.x), static_cast<float>(window.y));
+  for (cv::KeyPoint& kp : image_points_) {
+    kp.pt = kp.pt * 0.5f + offset - cv::Point2f(0.25f, 0.25f);  // INTER_LINEAR 2x: pixel centres
+    kp.size *= 0.5f;
+  }
+  predict(H);
+  match_channels(true, config_.track_radius_px);
+  est.keypoints = static_cast<int>(image_points_.size());
+  est.matches = static_cast<int>(matches_.size());
+  est.tracked = true;  // guided: the inlier-ratio test of a blind search does not apply
+  return fit_and_refine(est) && plausible(est);
 }
 
 core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate(const cv::Mat& image) noexcept {

@@ -75,6 +75,13 @@ class PlanarTargetLocator {
     float template_tilt = 2.0f;
     int template_tilt_max_keypoints = 400;  ///< strongest kept per simulated view and level
     int min_inliers = 20;                  ///< fewer: no_target
+    /// Coarse to fine: when the full search's homography (even one short of the evidence
+    /// tests, with >= fine_min_inliers USAC inliers) puts a target of <= fine_max_px across in
+    /// the image, its window (+ fine_margin_px) is upsampled 2x and searched again, guided.
+    bool fine_upsample = true;
+    int fine_max_px = 240;
+    int fine_margin_px = 24;
+    int fine_min_inliers = 6;
     double min_inlier_ratio = 0.2;         ///< inliers / initial matches below this: no_target
     double max_reproj_px = 3.0;            ///< pose RMS reprojection above this: no_target
     /// IPPE's two refined solutions explain the points within this error ratio: the tilt is
@@ -111,6 +118,7 @@ class PlanarTargetLocator {
     float motion_blur_px = 0.0f;     ///< Deblur::wiener: estimated motion length (0: none found)
     float motion_angle_deg = 0.0f;   ///< and its direction
     bool deblurred = false;          ///< the detector saw the deconvolved image
+    bool fine = false;               ///< came from the 2x upsampled coarse-to-fine pass
   };
   struct Result {
     bool found = false;              ///< false: no pose (status no_target), fields below unset
@@ -171,6 +179,9 @@ class PlanarTargetLocator {
   int template_rows() const noexcept;
   bool fit_and_refine(HomographyEstimate& est) noexcept;
   bool plausible(const HomographyEstimate& est) const noexcept;
+  void quad_of(HomographyEstimate& est) const noexcept;
+  bool small_quad(const HomographyEstimate& est, cv::Size image) const noexcept;
+  bool fine_pass(const cv::Matx33d& H, cv::Size image, HomographyEstimate& est) noexcept;
   void predict(const cv::Matx33d& H) noexcept;
   void collect(const std::vector<Match>& matches) noexcept;
 
@@ -200,6 +211,7 @@ class PlanarTargetLocator {
   std::unique_ptr<GaussianDeblur> deblur_;         ///< only with Deblur::richardson_lucy
   std::unique_ptr<WienerDeblur> wiener_;           ///< only with Deblur::wiener
   BlurKernel kernel_;                              ///< wiener's estimate for the current window
+  std::array<cv::Mat, kMaxChannels> fine_buf_;     ///< the 2x upsampled window (coarse to fine)
   std::array<cv::Mat, kMaxChannels> deblur_buf_;   ///< the deblurred planes, capacity-sized
   float blur_sigma_px_ = 0.0f;
   bool deblurred_ = false;
