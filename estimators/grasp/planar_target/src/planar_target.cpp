@@ -300,6 +300,9 @@ core::Status PlanarTargetLocator::configure_template(const cv::Mat& template_ima
           level_image = smaller;
           if (std::min(level_image.cols, level_image.rows) < kMinTemplateLevelPx) break;
         }
+        // A tilted view's rotated canvas can outgrow the capacity (the image size): its larger
+        // levels are skipped (the untilted view covers near range), the smaller ones kept.
+        if (view > 0 && (level_image.cols > capacity_.max_width || level_image.rows > capacity_.max_height)) continue;
         const double sx = static_cast<double>(view_image.cols) / level_image.cols;
         const double sy = static_cast<double>(view_image.rows) / level_image.rows;
         const cv::Matx23d& A = to_template;
