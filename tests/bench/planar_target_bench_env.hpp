@@ -35,6 +35,7 @@ inline void apply_env(edgepose::est::planar_target::PlanarTargetLocator::Config&
     else if (k == "ratio") c.match.ratio = static_cast<float>(v);
     else if (k == "max_bits") c.match.max_distance_bits = static_cast<int>(v);
     else if (k == "fine") c.fine_upsample = v != 0.0;
+    else if (k == "max_sigma_r") c.max_rotation_sigma_deg = v;
     else if (k == "fine_max") c.fine_max_px = static_cast<int>(v);
     else if (k == "fine_min_inliers") c.fine_min_inliers = static_cast<int>(v);
     at = end + 1;

@@ -163,6 +163,19 @@ void BinaryMatcher::match_guided(const cv::Mat& query, std::span<const cv::Point
     if (second != kNone && static_cast<float>(best) >= config.ratio * static_cast<float>(second)) continue;
     if (out.size() < out.capacity()) out.push_back({q, best_t, best});
   }
+  // One match per image point: the template holds the same spot several times (pyramid levels,
+  // tilted views), and a point counted twice would inflate the inliers and the pose's
+  // confidence. The closest descriptor keeps it.
+  const int nb = std::min(nt, static_cast<int>(best_distance_of_train_.size()));
+  std::fill(best_distance_of_train_.begin(), best_distance_of_train_.begin() + nb, kNone);
+  std::fill(best_query_of_train_.begin(), best_query_of_train_.begin() + nb, -1);
+  for (const Match& m : out) {
+    if (m.train < nb && m.distance < best_distance_of_train_[static_cast<std::size_t>(m.train)]) {
+      best_distance_of_train_[static_cast<std::size_t>(m.train)] = m.distance;
+      best_query_of_train_[static_cast<std::size_t>(m.train)] = m.query;
+    }
+  }
+  std::erase_if(out, [&](const Match& m) { return m.train >= nb || best_query_of_train_[static_cast<std::size_t>(m.train)] != m.query; });
 }
 
 }  // namespace edgepose::est::planar_target

@@ -34,7 +34,8 @@ class BinaryMatcher {
   void match(const cv::Mat& query, const cv::Mat& train, const MatchConfig& config, std::vector<Match>& out) noexcept;
 
   /// Guided: query i only against train points within `radius_px` of predicted[i]; the ratio
-  /// test runs among those candidates; no cross check (the window already disambiguates).
+  /// test runs among those candidates; no cross check (the window already disambiguates), but
+  /// each train point keeps only its closest query (one match per image point).
   void match_guided(const cv::Mat& query, std::span<const cv::Point2f> predicted, const cv::Mat& train,
                     std::span<const cv::KeyPoint> train_points, float radius_px, const MatchConfig& config,
                     std::vector<Match>& out) noexcept;

@@ -90,8 +90,10 @@ class PlanarTargetLocator {
     double min_ambiguity_ratio = 1.25;
     /// Rotation 1-sigma (largest axis of the covariance) above this: tilt not usable, status
     /// degenerate as above. A near-frontal target of ~150 px can converge to one wrong minimum
-    /// (11 deg off, sigma 2 deg, measured) that the ambiguity test cannot see.
-    double max_rotation_sigma_deg = 1.5;
+    /// (11 deg off, sigma 2 deg, measured) that the ambiguity test cannot see; with one match
+    /// per image point (no duplicate template features) a 3 m frontal view was 5.5 deg off at a
+    /// largest sigma between 1.2 and 1.5 deg (rendered bench), hence 1.2.
+    double max_rotation_sigma_deg = 1.2;
     double min_area_px2 = 400.0;           ///< smaller projected quad: no_target
     bool tracking = true;                  ///< reuse the last homography to predict and search
     float track_margin_px = 40.0f;         ///< search window grows by this around the prediction
