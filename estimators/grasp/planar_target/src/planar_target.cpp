@@ -65,6 +65,7 @@ PlanarTargetLocator::PlanarTargetLocator(const Config& config, const Capacity& c
   object_m_.reserve(n);
   image_px_.reserve(n);
   template_points_.reserve(n);
+  template_tilted_.reserve(n);
 }
 
 core::Status PlanarTargetLocator::prepare(const cv::Mat& image, bool rgb) noexcept {
@@ -259,6 +260,7 @@ core::Status PlanarTargetLocator::configure_template(const cv::Mat& template_ima
   // same for each affine-simulated view (ASIFT sec. 4.1: rotate by phi, blur along x by
   // 0.8 sqrt(t^2 - 1), subsample x by t).
   std::vector<cv::KeyPoint> all_points;
+  std::vector<std::uint8_t> all_tilted;
   cv::Mat all_descriptors;
   const int n_tilt = std::max(0, config_.template_tilt_views);
   learning_template_ = true;
@@ -307,7 +309,9 @@ core::Status PlanarTargetLocator::configure_template(const cv::Mat& template_ima
         const double sy = static_cast<double>(view_image.rows) / level_image.rows;
         const cv::Matx23d& A = to_template;
         const cv::Matx23d level_to_template(A(0, 0) * sx, A(0, 1) * sy, A(0, 2), A(1, 0) * sx, A(1, 1) * sy, A(1, 2));
+        const std::size_t before = all_points.size();
         EDGEPOSE_TRY(add_template_view(level_image, level_to_template, max_kp, all_points, all_descriptors));
+        for (std::size_t i = before; i < all_points.size(); ++i) all_tilted.push_back(view > 0 ? 1 : 0);
       }
     }
   } catch (const cv::Exception& e) {
@@ -315,12 +319,14 @@ core::Status PlanarTargetLocator::configure_template(const cv::Mat& template_ima
   }
   // Group by channel: matching runs channel by channel over contiguous rows.
   template_points_.clear();
+  template_tilted_.clear();
   int total = 0;
   for (int c = 0; c < kMaxChannels; ++c) {
     const int begin = total;
     for (std::size_t i = 0; i < all_points.size() && total < template_storage_.rows; ++i) {
       if (all_points[i].class_id != c) continue;
       template_points_.push_back(all_points[i]);
+      template_tilted_.push_back(all_tilted[i]);
       all_descriptors.row(static_cast<int>(i)).copyTo(template_storage_.row(total));
       ++total;
     }
@@ -358,9 +364,26 @@ core::Status PlanarTargetLocator::configure_target(double width_m, double height
   return {};
 }
 
+// Predicted image positions of the template features under H. While tracking, the tilted
+// views' features are left out (parked far off the image, so guided matching skips them) when H
+// foreshortens the target by less than kTiltedFrom: they describe a ~2:1 look and are two
+// thirds of the template. (A full search keeps them: its refinement gains inliers from them.)
 void PlanarTargetLocator::predict(const cv::Matx33d& H) noexcept {
   predicted_.clear();
-  for (const cv::KeyPoint& kp : template_points_) predicted_.push_back(apply(H, kp.pt));
+  const cv::Point2f c(0.5f * static_cast<float>(template_size_.width), 0.5f * static_cast<float>(template_size_.height));
+  const cv::Vec3d q = H * cv::Vec3d(c.x, c.y, 1.0);
+  const double w = q[2], u = q[0] / w, v = q[1] / w;
+  // Jacobian of the homography at the centre, and its singular values' ratio (closed form).
+  const double a = (H(0, 0) - u * H(2, 0)) / w, b = (H(0, 1) - u * H(2, 1)) / w;
+  const double d = (H(1, 0) - v * H(2, 0)) / w, e = (H(1, 1) - v * H(2, 1)) / w;
+  const double s1 = a * a + b * b + d * d + e * e, det = std::abs(a * e - b * d);
+  const double disc = std::sqrt(std::max(0.0, s1 * s1 - 4.0 * det * det));
+  const double ratio = std::sqrt((s1 + disc) / std::max(1e-12, s1 - disc));
+  const bool use_tilted = !tracking_now_ || ratio >= kTiltedFrom;
+  for (std::size_t i = 0; i < template_points_.size(); ++i) {
+    const bool tilted = i < template_tilted_.size() && template_tilted_[i] != 0;
+    predicted_.push_back(tilted && !use_tilted ? cv::Point2f(-1e6f, -1e6f) : apply(H, template_points_[i].pt));
+  }
 }
 
 void PlanarTargetLocator::collect(const std::vector<Match>& matches) noexcept {
@@ -487,6 +510,11 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homog
                                      cv::Point(static_cast<int>(x1 + m), static_cast<int>(y1 + m))) &
                             cv::Rect(0, 0, image.cols, image.rows);
     if (window.width >= 64 && window.height >= 64) {
+      tracking_now_ = true;
+      struct Done {
+        bool& flag;
+        ~Done() { flag = false; }
+      } done{tracking_now_};
       EDGEPOSE_TRY(detect_describe(window, image_points_, image_storage_, image_descriptors_, image_ranges_));
       est.blur_sigma_px = blur_sigma_px_;
       est.motion_blur_px = kernel_.length_px;

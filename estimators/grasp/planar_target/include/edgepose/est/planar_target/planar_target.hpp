@@ -196,6 +196,8 @@ class PlanarTargetLocator {
   cv::Size template_size_;
   cv::Size template_limit_;  ///< the template being configured (its features must fall inside)
   std::vector<cv::KeyPoint> template_points_;
+  std::vector<std::uint8_t> template_tilted_;  ///< 1: from an affine-simulated view
+  static constexpr double kTiltedFrom = 1.25;   ///< foreshortening ratio that brings tilted views in
   cv::Mat template_storage_;      ///< rows: descriptors of every channel
   cv::Mat template_descriptors_;  ///< view of the rows in use
   std::array<cv::Range, kMaxChannels> template_ranges_{};
@@ -217,6 +219,7 @@ class PlanarTargetLocator {
   std::array<cv::Mat, kMaxChannels> deblur_buf_;   ///< the deblurred planes, capacity-sized
   float blur_sigma_px_ = 0.0f;
   bool deblurred_ = false;
+  bool tracking_now_ = false;       ///< inside the tracking window search (predict() prunes)
   bool learning_template_ = false;  ///< configure_template() is running: no deblurring
   int n_channels_ = 1;
   std::vector<cv::KeyPoint> image_points_;
