@@ -37,11 +37,19 @@ PlanarTargetLocator::PlanarTargetLocator(const Config& config, const Capacity& c
                                                            : capacity.max_keypoints;
   orb_ = cv::ORB::create(features, config_.fast_hessian.orb_scale_factor, config_.fast_hessian.orb_levels);
   const auto n_image = static_cast<std::size_t>(capacity.max_keypoints) * kMaxChannels;
-  const auto n = n_image * static_cast<std::size_t>(std::max(1, config_.template_levels));  // template side
+  const auto n = static_cast<std::size_t>(template_rows());  // template side
   for (cv::Mat& c : channel_buf_) c.create(capacity.max_height, capacity.max_width, CV_8UC1);
   if (config_.preprocess.deblur == Deblur::richardson_lucy) {
     deblur_ = std::make_unique<GaussianDeblur>(config_.preprocess.deblur_params, capacity.max_width, capacity.max_height);
     for (cv::Mat& c : deblur_buf_) c.create(capacity.max_height, capacity.max_width, CV_8UC1);
+  } else if (config_.preprocess.deblur == Deblur::wiener) {
+    wiener_ = std::make_unique<WienerDeblur>(config_.preprocess.wiener_params, config_.preprocess.deblur_params,
+                                             capacity.max_width, capacity.max_height);
+    for (cv::Mat& c : deblur_buf_) c.create(capacity.max_height, capacity.max_width, CV_8UC1);
+  }
+  if (config_.fine_upsample) {
+    const int side = 2 * (config_.fine_max_px + 2 * config_.fine_margin_px) + 4;
+    for (cv::Mat& c : fine_buf_) c.create(side, side, CV_8UC1);
   }
   image_points_.reserve(n_image);
   scratch_points_.reserve(static_cast<std::size_t>(capacity.max_keypoints));
@@ -57,6 +65,7 @@ PlanarTargetLocator::PlanarTargetLocator(const Config& config, const Capacity& c
   object_m_.reserve(n);
   image_px_.reserve(n);
   template_points_.reserve(n);
+  template_tilted_.reserve(n);
 }
 
 core::Status PlanarTargetLocator::prepare(const cv::Mat& image, bool rgb) noexcept {
@@ -118,18 +127,32 @@ core::Status PlanarTargetLocator::detect_describe(const cv::Rect& window, std::v
   points.clear();
   int total = 0;
   blur_sigma_px_ = 0.0f;
+  kernel_ = BlurKernel{};
   deblurred_ = false;
   const cv::Point2f offset(static_cast<float>(window.x), static_cast<float>(window.y));
   for (int c = 0; c < kMaxChannels; ++c) {
     ranges[static_cast<std::size_t>(c)] = cv::Range(total, total);
     if (c >= n_channels_) continue;
     cv::Mat sub = channels_[static_cast<std::size_t>(c)](window);
-    if (deblur_) {
+    if (learning_template_) {
+      // The template is the sharp reference (its tilted views are blurred on purpose): as is.
+    } else if (deblur_) {
       // The blur is a property of the optics: estimate it on the intensity channel, apply to all.
       if (c == 0) blur_sigma_px_ = deblur_->estimate_sigma(sub);
       if (blur_sigma_px_ >= deblur_->config().min_sigma_px) {
         cv::Mat out(window.height, window.width, CV_8UC1, deblur_buf_[static_cast<std::size_t>(c)].data);
         EDGEPOSE_TRY(deblur_->deconvolve(sub, blur_sigma_px_, out));
+        sub = out;
+        deblurred_ = true;
+      }
+    } else if (wiener_) {
+      if (c == 0) {
+        kernel_ = wiener_->estimate(sub);
+        blur_sigma_px_ = kernel_.sigma_px;
+      }
+      if (kernel_.kind != BlurKernel::Kind::none) {
+        cv::Mat out(window.height, window.width, CV_8UC1, deblur_buf_[static_cast<std::size_t>(c)].data);
+        EDGEPOSE_TRY(wiener_->deconvolve(sub, kernel_, out));
         sub = out;
         deblurred_ = true;
       }
@@ -184,50 +207,126 @@ void PlanarTargetLocator::match_channels(bool guided, float radius_px) noexcept 
   }
 }
 
+int PlanarTargetLocator::template_rows() const noexcept {
+  const int per_level = capacity_.max_keypoints * kMaxChannels;
+  const int levels = std::max(1, config_.template_levels);
+  const int tilt_rows = std::max(0, config_.template_tilt_views) * levels * kMaxChannels *
+                        std::min(capacity_.max_keypoints, config_.template_tilt_max_keypoints);
+  return per_level * levels + tilt_rows;
+}
+
+// Features of one template view (a pyramid level, maybe affine-simulated): detected on a
+// reflect-padded copy, kept where they fall inside the view and inside the template, mapped to
+// template pixels. Configure time: allocations allowed.
+core::Status PlanarTargetLocator::add_template_view(const cv::Mat& view, const cv::Matx23d& view_to_template,
+                                                    int max_keypoints, std::vector<cv::KeyPoint>& points,
+                                                    cv::Mat& descriptors) {
+  const int pad = std::clamp(std::min((capacity_.max_width - view.cols) / 2, (capacity_.max_height - view.rows) / 2), 0,
+                             std::max(0, config_.template_pad_px));
+  cv::Mat padded;
+  cv::copyMakeBorder(view, padded, pad, pad, pad, pad, cv::BORDER_REFLECT101);
+  EDGEPOSE_TRY(prepare(padded, false));
+  EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, padded.cols, padded.rows), image_points_, image_storage_,
+                               image_descriptors_, image_ranges_));
+  const double scale = std::sqrt(std::abs(view_to_template(0, 0) * view_to_template(1, 1) -
+                                          view_to_template(0, 1) * view_to_template(1, 0)));
+  // FastHessian returns the strongest first per channel; keep up to max_keypoints per channel.
+  std::array<int, kMaxChannels> kept{};
+  for (std::size_t i = 0; i < image_points_.size(); ++i) {
+    cv::KeyPoint kp = image_points_[i];
+    const cv::Point2f p = kp.pt - cv::Point2f(static_cast<float>(pad), static_cast<float>(pad));
+    if (p.x < 0 || p.y < 0 || p.x >= static_cast<float>(view.cols) || p.y >= static_cast<float>(view.rows)) continue;
+    const cv::Vec2d q = view_to_template * cv::Vec3d(p.x, p.y, 1.0);
+    if (q[0] < 0 || q[1] < 0 || q[0] >= template_limit_.width || q[1] >= template_limit_.height) continue;
+    int& k = kept[static_cast<std::size_t>(std::clamp(kp.class_id, 0, kMaxChannels - 1))];
+    if (k >= max_keypoints) continue;
+    ++k;
+    kp.pt = cv::Point2f(static_cast<float>(q[0]), static_cast<float>(q[1]));
+    kp.size *= static_cast<float>(scale);
+    points.push_back(kp);
+    descriptors.push_back(image_descriptors_.row(static_cast<int>(i)));
+  }
+  return {};
+}
+
 core::Status PlanarTargetLocator::configure_template(const cv::Mat& template_image) noexcept {
   have_template_ = false;
   have_track_ = false;
-  if (config_.preprocess.deblur == Deblur::wiener) {
-    return core::fail(core::make_error(core::Errc::unsupported, kWhere, "Wiener deblurring is not built yet (use richardson_lucy)"));
-  }
+  if (template_image.empty()) return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "empty template"));
+  template_limit_ = template_image.size();
   // A template pyramid (configure time, allocations allowed): features found on the template
   // shrunk by 2, 4, ... describe it as it looks from farther away, where the full-size
-  // template's features fall below the image detector's smallest scale.
+  // template's features fall below the image detector's smallest scale. With tilt views, the
+  // same for each affine-simulated view (ASIFT sec. 4.1: rotate by phi, blur along x by
+  // 0.8 sqrt(t^2 - 1), subsample x by t).
   std::vector<cv::KeyPoint> all_points;
-  std::vector<int> all_rows;
+  std::vector<std::uint8_t> all_tilted;
   cv::Mat all_descriptors;
+  const int n_tilt = std::max(0, config_.template_tilt_views);
+  learning_template_ = true;
+  struct Done {
+    bool& flag;
+    ~Done() { flag = false; }
+  } done{learning_template_};
   try {
-    cv::Mat level_image = template_image;
-    for (int level = 0; level < std::max(1, config_.template_levels); ++level) {
-      if (level > 0) {
-        cv::Mat smaller;
-        cv::resize(level_image, smaller, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-        level_image = smaller;
-        if (std::min(level_image.cols, level_image.rows) < kMinTemplateLevelPx) break;
+    for (int view = 0; view <= n_tilt; ++view) {
+      cv::Mat view_image = template_image;
+      cv::Matx23d to_template(1, 0, 0, 0, 1, 0);  // view px -> template px
+      int max_kp = capacity_.max_keypoints;
+      if (view > 0) {
+        const double t = std::max(1.0f, config_.template_tilt);
+        const double phi = M_PI * (view - 1) / n_tilt;
+        const double c = std::cos(phi), s = std::sin(phi);
+        const double w = template_image.cols, h = template_image.rows;
+        const double rw = std::abs(c) * w + std::abs(s) * h, rh = std::abs(s) * w + std::abs(c) * h;
+        // p_rot = Rot(phi) (p - centre) + rotated centre
+        const cv::Matx23d rot(c, -s, 0.5 * rw - (c * 0.5 * w - s * 0.5 * h), s, c, 0.5 * rh - (s * 0.5 * w + c * 0.5 * h));
+        cv::Mat rotated;
+        cv::warpAffine(template_image, rotated, rot, cv::Size(static_cast<int>(std::ceil(rw)), static_cast<int>(std::ceil(rh))),
+                       cv::INTER_LINEAR, cv::BORDER_REFLECT101);
+        cv::GaussianBlur(rotated, rotated, cv::Size(0, 0), 0.8 * std::sqrt(t * t - 1.0), 0.01);
+        cv::resize(rotated, view_image, cv::Size(), 1.0 / t, 1.0, cv::INTER_AREA);
+        const double sx = static_cast<double>(rotated.cols) / view_image.cols;
+        // p = Rot(-phi) (p_rot - rotated centre) + centre, p_rot = (sx x, y)
+        const double ox = 0.5 * rw, oy = 0.5 * rh;
+        to_template = cv::Matx23d(c * sx, s, -c * ox - s * oy + 0.5 * w, -s * sx, c, s * ox - c * oy + 0.5 * h);
+        max_kp = std::min(max_kp, config_.template_tilt_max_keypoints);
+        // The view is shown only where the rotated template was: mask the reflected corners
+        // out by keeping keypoints whose template position lies inside the template.
       }
-      const float to_template = static_cast<float>(template_image.cols) / static_cast<float>(level_image.cols);
-      EDGEPOSE_TRY(prepare(level_image, false));
-      EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, level_image.cols, level_image.rows), image_points_, image_storage_,
-                                   image_descriptors_, image_ranges_));
-      for (std::size_t i = 0; i < image_points_.size(); ++i) {
-        cv::KeyPoint kp = image_points_[i];
-        kp.pt *= to_template;
-        kp.size *= to_template;
-        all_points.push_back(kp);
+      cv::Mat level_image = view_image;
+      for (int level = 0; level < std::max(1, config_.template_levels); ++level) {
+        if (level > 0) {
+          cv::Mat smaller;
+          cv::resize(level_image, smaller, cv::Size(), config_.template_scale_step, config_.template_scale_step, cv::INTER_AREA);
+          level_image = smaller;
+          if (std::min(level_image.cols, level_image.rows) < kMinTemplateLevelPx) break;
+        }
+        // A tilted view's rotated canvas can outgrow the capacity (the image size): its larger
+        // levels are skipped (the untilted view covers near range), the smaller ones kept.
+        if (view > 0 && (level_image.cols > capacity_.max_width || level_image.rows > capacity_.max_height)) continue;
+        const double sx = static_cast<double>(view_image.cols) / level_image.cols;
+        const double sy = static_cast<double>(view_image.rows) / level_image.rows;
+        const cv::Matx23d& A = to_template;
+        const cv::Matx23d level_to_template(A(0, 0) * sx, A(0, 1) * sy, A(0, 2), A(1, 0) * sx, A(1, 1) * sy, A(1, 2));
+        const std::size_t before = all_points.size();
+        EDGEPOSE_TRY(add_template_view(level_image, level_to_template, max_kp, all_points, all_descriptors));
+        for (std::size_t i = before; i < all_points.size(); ++i) all_tilted.push_back(view > 0 ? 1 : 0);
       }
-      all_descriptors.push_back(image_descriptors_);
     }
   } catch (const cv::Exception& e) {
     return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "OpenCV: %s", e.msg.c_str()));
   }
   // Group by channel: matching runs channel by channel over contiguous rows.
   template_points_.clear();
+  template_tilted_.clear();
   int total = 0;
   for (int c = 0; c < kMaxChannels; ++c) {
     const int begin = total;
     for (std::size_t i = 0; i < all_points.size() && total < template_storage_.rows; ++i) {
       if (all_points[i].class_id != c) continue;
       template_points_.push_back(all_points[i]);
+      template_tilted_.push_back(all_tilted[i]);
       all_descriptors.row(static_cast<int>(i)).copyTo(template_storage_.row(total));
       ++total;
     }
@@ -265,9 +364,26 @@ core::Status PlanarTargetLocator::configure_target(double width_m, double height
   return {};
 }
 
+// Predicted image positions of the template features under H. While tracking, the tilted
+// views' features are left out (parked far off the image, so guided matching skips them) when H
+// foreshortens the target by less than kTiltedFrom: they describe a ~2:1 look and are two
+// thirds of the template. (A full search keeps them: its refinement gains inliers from them.)
 void PlanarTargetLocator::predict(const cv::Matx33d& H) noexcept {
   predicted_.clear();
-  for (const cv::KeyPoint& kp : template_points_) predicted_.push_back(apply(H, kp.pt));
+  const cv::Point2f c(0.5f * static_cast<float>(template_size_.width), 0.5f * static_cast<float>(template_size_.height));
+  const cv::Vec3d q = H * cv::Vec3d(c.x, c.y, 1.0);
+  const double w = q[2], u = q[0] / w, v = q[1] / w;
+  // Jacobian of the homography at the centre, and its singular values' ratio (closed form).
+  const double a = (H(0, 0) - u * H(2, 0)) / w, b = (H(0, 1) - u * H(2, 1)) / w;
+  const double d = (H(1, 0) - v * H(2, 0)) / w, e = (H(1, 1) - v * H(2, 1)) / w;
+  const double s1 = a * a + b * b + d * d + e * e, det = std::abs(a * e - b * d);
+  const double disc = std::sqrt(std::max(0.0, s1 * s1 - 4.0 * det * det));
+  const double ratio = std::sqrt((s1 + disc) / std::max(1e-12, s1 - disc));
+  const bool use_tilted = !tracking_now_ || ratio >= kTiltedFrom;
+  for (std::size_t i = 0; i < template_points_.size(); ++i) {
+    const bool tilted = i < template_tilted_.size() && template_tilted_[i] != 0;
+    predicted_.push_back(tilted && !use_tilted ? cv::Point2f(-1e6f, -1e6f) : apply(H, template_points_[i].pt));
+  }
 }
 
 void PlanarTargetLocator::collect(const std::vector<Match>& matches) noexcept {
@@ -294,6 +410,9 @@ bool PlanarTargetLocator::fit_and_refine(HomographyEstimate& est) noexcept {
                                    config_.usac_max_iterations, config_.usac_confidence);
     if (H.empty()) return false;
     cv::Matx33d Hx(H);
+    // Kept on failure too: the fine pass starts from it.
+    est.H_image_template = Hx;
+    est.inliers = cv::countNonZero(mask_);
     float radius = config_.refine_radius_px;
     for (int pass = 0; pass < config_.refine_iterations; ++pass) {
       predict(Hx);
@@ -391,8 +510,15 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homog
                                      cv::Point(static_cast<int>(x1 + m), static_cast<int>(y1 + m))) &
                             cv::Rect(0, 0, image.cols, image.rows);
     if (window.width >= 64 && window.height >= 64) {
+      tracking_now_ = true;
+      struct Done {
+        bool& flag;
+        ~Done() { flag = false; }
+      } done{tracking_now_};
       EDGEPOSE_TRY(detect_describe(window, image_points_, image_storage_, image_descriptors_, image_ranges_));
       est.blur_sigma_px = blur_sigma_px_;
+      est.motion_blur_px = kernel_.length_px;
+      est.motion_angle_deg = kernel_.angle_deg;
       est.deblurred = deblurred_;
       predict(last_H_);
       match_channels(true, config_.track_radius_px);
@@ -411,11 +537,46 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homog
   EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, image.cols, image.rows), image_points_, image_storage_,
                                image_descriptors_, image_ranges_));
   est.blur_sigma_px = blur_sigma_px_;
+  est.motion_blur_px = kernel_.length_px;
+  est.motion_angle_deg = kernel_.angle_deg;
   est.deblurred = deblurred_;
   match_channels(false, 0.0f);
   est.keypoints = static_cast<int>(image_points_.size());
   est.matches = static_cast<int>(matches_.size());
-  if (fit_and_refine(est) && plausible(est)) {
+  const bool coarse_ok = fit_and_refine(est) && plausible(est);
+  if (!coarse_ok || est.corners_px[0] == est.corners_px[2]) quad_of(est);
+  if (config_.fine_upsample && est.inliers >= config_.fine_min_inliers && small_quad(est, image.size())) {
+    // Coarse to fine: a far target (<= fine_max_px across) is searched again in its window
+    // upsampled 2x, where its small texture reaches the detector's scales and rBRIEF's patch;
+    // matching is guided by the coarse homography. The better of the two is kept.
+    HomographyEstimate coarse = est;
+    HomographyEstimate fine;
+    fine.blur_sigma_px = est.blur_sigma_px;
+    fine.motion_blur_px = est.motion_blur_px;
+    fine.motion_angle_deg = est.motion_angle_deg;
+    if (fine_pass(est.H_image_template, image.size(), fine) && (!coarse_ok || fine.inliers > coarse.inliers)) {
+      fine.fine = true;
+      est = fine;
+      est.found = true;
+      last_H_ = est.H_image_template;
+      have_track_ = true;
+      return est;
+    }
+    if (coarse_ok) {
+      // The fine pass overwrote the inliers: redo the coarse fit (rare: the fine one was weaker).
+      EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, image.cols, image.rows), image_points_, image_storage_,
+                                   image_descriptors_, image_ranges_));
+      match_channels(false, 0.0f);
+      est = coarse;
+      if (!fit_and_refine(est) || !plausible(est)) {
+        est.found = false;
+        return est;
+      }
+    } else {
+      est = coarse;
+    }
+  }
+  if (coarse_ok) {
     est.found = true;
     last_H_ = est.H_image_template;
     have_track_ = true;
@@ -423,6 +584,71 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homog
     est.found = false;
   }
   return est;
+}
+
+void PlanarTargetLocator::quad_of(HomographyEstimate& est) const noexcept {
+  const float w = static_cast<float>(template_size_.width);
+  const float h = static_cast<float>(template_size_.height);
+  const cv::Matx33d& H = est.H_image_template;
+  est.corners_px = {apply(H, {0, 0}), apply(H, {w, 0}), apply(H, {w, h}), apply(H, {0, h})};
+}
+
+bool PlanarTargetLocator::small_quad(const HomographyEstimate& est, cv::Size image) const noexcept {
+  float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
+  for (const cv::Point2f& p : est.corners_px) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+    x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y);
+  }
+  const float side = std::max(x1 - x0, y1 - y0);
+  return side >= 16.0f && side <= static_cast<float>(config_.fine_max_px) && x1 > 0 && y1 > 0 &&
+         x0 < static_cast<float>(image.width) && y0 < static_cast<float>(image.height);
+}
+
+// The window around the coarse quad (+ fine_margin_px), upsampled 2x into the fine planes,
+// detected and described there; keypoints mapped back to image pixels; guided matching within
+// track_radius_px of the coarse prediction; fit and refine as usual.
+bool PlanarTargetLocator::fine_pass(const cv::Matx33d& H, cv::Size image, HomographyEstimate& est) noexcept {
+  HomographyEstimate probe;
+  probe.H_image_template = H;
+  quad_of(probe);
+  float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
+  for (const cv::Point2f& p : probe.corners_px) {
+    x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y);
+  }
+  const float m = static_cast<float>(config_.fine_margin_px);
+  const cv::Rect window = cv::Rect(cv::Point(static_cast<int>(x0 - m), static_cast<int>(y0 - m)),
+                                   cv::Point(static_cast<int>(x1 + m), static_cast<int>(y1 + m))) &
+                          cv::Rect(0, 0, image.width, image.height);
+  const cv::Size up(2 * window.width, 2 * window.height);
+  if (window.width < 16 || window.height < 16 || up.width > fine_buf_[0].cols || up.height > fine_buf_[0].rows) return false;
+  // Upsample each channel into the fine planes and detect there: channels_ point at them for
+  // the call, then back at the frame's planes.
+  const std::array<cv::Mat, kMaxChannels> frame = channels_;
+  try {
+    for (int c = 0; c < n_channels_; ++c) {
+      const auto k = static_cast<std::size_t>(c);
+      channels_[k] = cv::Mat(up.height, up.width, CV_8UC1, fine_buf_[k].data);
+      cv::resize(frame[k](window), channels_[k], up, 0, 0, cv::INTER_LINEAR);  // allocation boundary
+    }
+  } catch (const cv::Exception&) {
+    channels_ = frame;
+    return false;
+  }
+  const core::Status detected = detect_describe(cv::Rect(0, 0, up.width, up.height), image_points_, image_storage_,
+                                                image_descriptors_, image_ranges_);
+  channels_ = frame;
+  if (!detected) return false;
+  const cv::Point2f offset(static_cast<float>(window.x), static_cast<float>(window.y));
+  for (cv::KeyPoint& kp : image_points_) {
+    kp.pt = kp.pt * 0.5f + offset - cv::Point2f(0.25f, 0.25f);  // INTER_LINEAR 2x: pixel centres
+    kp.size *= 0.5f;
+  }
+  predict(H);
+  match_channels(true, config_.track_radius_px);
+  est.keypoints = static_cast<int>(image_points_.size());
+  est.matches = static_cast<int>(matches_.size());
+  est.tracked = true;  // guided: the inlier-ratio test of a blind search does not apply
+  return fit_and_refine(est) && plausible(est);
 }
 
 core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate(const cv::Mat& image) noexcept {

@@ -19,6 +19,7 @@
 #include "edgepose/est/planar_target/camera_intrinsics.hpp"
 #include "edgepose/est/planar_target/deblur.hpp"
 #include "edgepose/est/planar_target/fast_hessian.hpp"
+#include "edgepose/est/planar_target/wiener_deblur.hpp"
 
 namespace edgepose::est::planar_target {
 
@@ -29,7 +30,8 @@ enum class Detector : std::uint8_t {
 
 /// Deblurring before detection: `richardson_lucy` estimates a Gaussian defocus blur on each
 /// detection window and deconvolves when it exceeds DeblurConfig::min_sigma_px (GaussianDeblur);
-/// `wiener` is a planned plug-in point (configure_template() answers `unsupported`).
+/// `wiener` estimates a linear motion blur (cepstrum) or else a Gaussian defocus and applies a
+/// Wiener filter (WienerDeblur). Both skip sharp windows.
 enum class Deblur : std::uint8_t { off, wiener, richardson_lucy };
 /// What the detector sees: `grey` (BT.601 luma, one channel) or `geusebroek_e`: the Gaussian
 /// colour model's intensity E and the invariant C_lambda = E_lambda / E (two channels, each
@@ -40,6 +42,7 @@ enum class ColourModel : std::uint8_t { grey, geusebroek_e };
 struct PreprocessConfig {
   Deblur deblur = Deblur::off;
   DeblurConfig deblur_params;
+  WienerConfig wiener_params;
   ColourModel colour = ColourModel::grey;
 };
 
@@ -58,8 +61,27 @@ class PlanarTargetLocator {
     float refine_radius_px = 8.0f;         ///< first pass window; halves each pass, >= 3 px
     double refine_inlier_px = 2.0;         ///< residual kept for the least-squares refit
     int min_template_keypoints = 50;       ///< fewer: configure_template() fails
-    int template_levels = 4;               ///< template pyramid: full, 1/2, 1/4, 1/8 size (>= 64 px)
+    int template_levels = 4;               ///< template pyramid: full, 1/2, 1/4, 1/8 size (>= 32 px)
+    float template_scale_step = 0.5f;      ///< each template level is this times the previous
+    /// Each template level is detected on a copy padded by this many reflected pixels, so that
+    /// features near its edges survive rBRIEF's 31 px border cull (a 100 px level kept 6 of
+    /// them without). Only keypoints inside the level are kept.
+    int template_pad_px = 48;
+    /// Affine-simulated template views (ASIFT, Morel & Yu, SIAM J. Imaging Sci. 2(2), 2009,
+    /// sec. 4): the template compressed by `template_tilt` along `template_tilt_views` directions
+    /// 180 / n deg apart, each with its own pyramid, so a target seen at ~60 deg still finds
+    /// descriptors of its foreshortened look (rendered bench, sharp: 68 -> 80 % correct). 0: off.
+    int template_tilt_views = 4;
+    float template_tilt = 2.0f;
+    int template_tilt_max_keypoints = 400;  ///< strongest kept per simulated view and level
     int min_inliers = 20;                  ///< fewer: no_target
+    /// Coarse to fine: when the full search's homography (even one short of the evidence
+    /// tests, with >= fine_min_inliers USAC inliers) puts a target of <= fine_max_px across in
+    /// the image, its window (+ fine_margin_px) is upsampled 2x and searched again, guided.
+    bool fine_upsample = true;
+    int fine_max_px = 240;
+    int fine_margin_px = 24;
+    int fine_min_inliers = 6;
     double min_inlier_ratio = 0.2;         ///< inliers / initial matches below this: no_target
     double max_reproj_px = 3.0;            ///< pose RMS reprojection above this: no_target
     /// IPPE's two refined solutions explain the points within this error ratio: the tilt is
@@ -68,8 +90,10 @@ class PlanarTargetLocator {
     double min_ambiguity_ratio = 1.25;
     /// Rotation 1-sigma (largest axis of the covariance) above this: tilt not usable, status
     /// degenerate as above. A near-frontal target of ~150 px can converge to one wrong minimum
-    /// (11 deg off, sigma 2 deg, measured) that the ambiguity test cannot see.
-    double max_rotation_sigma_deg = 1.5;
+    /// (11 deg off, sigma 2 deg, measured) that the ambiguity test cannot see; with one match
+    /// per image point (no duplicate template features) a 3 m frontal view was 5.5 deg off at a
+    /// largest sigma between 1.2 and 1.5 deg (rendered bench), hence 1.2.
+    double max_rotation_sigma_deg = 1.2;
     double min_area_px2 = 400.0;           ///< smaller projected quad: no_target
     bool tracking = true;                  ///< reuse the last homography to predict and search
     float track_margin_px = 40.0f;         ///< search window grows by this around the prediction
@@ -92,8 +116,11 @@ class PlanarTargetLocator {
     int inliers = 0;                 ///< after guided refinement
     double inlier_ratio = 0.0;
     double homography_rms_px = 0.0;  ///< over the inliers
-    float blur_sigma_px = 0.0f;      ///< estimated defocus (Deblur::richardson_lucy only)
+    float blur_sigma_px = 0.0f;      ///< estimated defocus (Deblur::richardson_lucy, or wiener's gaussian)
+    float motion_blur_px = 0.0f;     ///< Deblur::wiener: estimated motion length (0: none found)
+    float motion_angle_deg = 0.0f;   ///< and its direction
     bool deblurred = false;          ///< the detector saw the deconvolved image
+    bool fine = false;               ///< came from the 2x upsampled coarse-to-fine pass
   };
   struct Result {
     bool found = false;              ///< false: no pose (status no_target), fields below unset
@@ -111,7 +138,7 @@ class PlanarTargetLocator {
   PlanarTargetLocator(const Config& config, const Capacity& capacity);
 
   /// Learns the template (8-bit grey or BGR). Errors: invalid_argument (empty, larger than the
-  /// capacity, fewer than min_template_keypoints features), unsupported (preprocessing not built).
+  /// capacity, fewer than min_template_keypoints features).
   core::Status configure_template(const cv::Mat& template_image) noexcept;
   /// The target's metric size (the template's full width and height) and the camera.
   /// Errors: invalid_argument (non-positive size, camera without a valid size).
@@ -134,10 +161,13 @@ class PlanarTargetLocator {
   void reset_tracking() noexcept { have_track_ = false; }
   const Config& config() const noexcept { return config_; }
   int template_keypoints() const noexcept { return static_cast<int>(template_points_.size()); }
+  /// The template's features (template pixels; class_id = channel) and their rBRIEF rows.
+  const std::vector<cv::KeyPoint>& template_points() const noexcept { return template_points_; }
+  const cv::Mat& template_descriptors() const noexcept { return template_descriptors_; }
 
  private:
   static constexpr int kMaxChannels = 2;
-  static constexpr int kMinTemplateLevelPx = 64;  ///< smaller template levels are not used
+  static constexpr int kMinTemplateLevelPx = 32;  ///< smaller template levels are not used
   static constexpr float kChromaGain = 60.0f;   ///< C_lambda -> 8 bit: 128 + gain x C_lambda
   static constexpr float kChromaFloor = 8.0f;   ///< added to E so dark pixels do not blow up C_lambda
   core::Status prepare(const cv::Mat& image, bool rgb) noexcept;
@@ -146,8 +176,14 @@ class PlanarTargetLocator {
   void match_channels(bool guided, float radius_px) noexcept;
   core::Result<HomographyEstimate> homography_impl(const cv::Mat& image, bool rgb) noexcept;
   core::Result<Result> locate_impl(const cv::Mat& image, bool rgb) noexcept;
+  core::Status add_template_view(const cv::Mat& view, const cv::Matx23d& view_to_template, int max_keypoints,
+                                 std::vector<cv::KeyPoint>& points, cv::Mat& descriptors);
+  int template_rows() const noexcept;
   bool fit_and_refine(HomographyEstimate& est) noexcept;
   bool plausible(const HomographyEstimate& est) const noexcept;
+  void quad_of(HomographyEstimate& est) const noexcept;
+  bool small_quad(const HomographyEstimate& est, cv::Size image) const noexcept;
+  bool fine_pass(const cv::Matx33d& H, cv::Size image, HomographyEstimate& est) noexcept;
   void predict(const cv::Matx33d& H) noexcept;
   void collect(const std::vector<Match>& matches) noexcept;
 
@@ -158,7 +194,10 @@ class PlanarTargetLocator {
   BinaryMatcher matcher_;
   // Template
   cv::Size template_size_;
+  cv::Size template_limit_;  ///< the template being configured (its features must fall inside)
   std::vector<cv::KeyPoint> template_points_;
+  std::vector<std::uint8_t> template_tilted_;  ///< 1: from an affine-simulated view
+  static constexpr double kTiltedFrom = 1.25;   ///< foreshortening ratio that brings tilted views in
   cv::Mat template_storage_;      ///< rows: descriptors of every channel
   cv::Mat template_descriptors_;  ///< view of the rows in use
   std::array<cv::Range, kMaxChannels> template_ranges_{};
@@ -174,9 +213,14 @@ class PlanarTargetLocator {
   std::array<cv::Mat, kMaxChannels> channel_buf_;  ///< capacity-sized 8-bit planes
   std::array<cv::Mat, kMaxChannels> channels_;     ///< views of the current image's size
   std::unique_ptr<GaussianDeblur> deblur_;         ///< only with Deblur::richardson_lucy
-  std::array<cv::Mat, kMaxChannels> deblur_buf_;   ///< its capacity-sized outputs
+  std::unique_ptr<WienerDeblur> wiener_;           ///< only with Deblur::wiener
+  BlurKernel kernel_;                              ///< wiener's estimate for the current window
+  std::array<cv::Mat, kMaxChannels> fine_buf_;     ///< the 2x upsampled window (coarse to fine)
+  std::array<cv::Mat, kMaxChannels> deblur_buf_;   ///< the deblurred planes, capacity-sized
   float blur_sigma_px_ = 0.0f;
   bool deblurred_ = false;
+  bool tracking_now_ = false;       ///< inside the tracking window search (predict() prunes)
+  bool learning_template_ = false;  ///< configure_template() is running: no deblurring
   int n_channels_ = 1;
   std::vector<cv::KeyPoint> image_points_;
   std::vector<cv::KeyPoint> scratch_points_;
