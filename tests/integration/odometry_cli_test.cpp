@@ -3,6 +3,7 @@
 // and their one-line errors.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <sstream>
 
 #include "cli_process.hpp"
@@ -28,6 +29,26 @@ TEST(OdometryCli, SimulatedSequenceRoundTrip) {
   const CliResult eval = run_cli({"eval-traj", "--estimate", dir + "/est.txt", "--ground-truth", dir + "/seq/poses.txt", "--json"});
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_NE(eval.out.find("\"ate_rmse_aligned_m\": "), std::string::npos) << eval.out;
+}
+
+// The features roadway with motion distortion, the default method and mode, against the
+// simulator's exact poses. Under qemu-user a sweep takes about a second, so the emulated build
+// flies a shorter stretch, where a percentage of a 5 m path is a looser check.
+TEST(OdometryCli, FeaturesTunnelStaysWithinTheAccuracyTarget) {
+  const bool emulated = !std::string(EDGEPOSE_CLI_EMULATOR).empty();
+  const std::string sweeps = emulated ? "25" : "100";
+  const double max_ate_pct = emulated ? 1.0 : 0.15;  // issue 3: <= 0.15 % of path length
+  const std::string dir = scratch_dir("odometry-accuracy");
+  ASSERT_EQ(run_cli({"tunnel-sim", "--preset", "features", "--sweeps", sweeps, "--out", dir + "/seq"}, 120000).exit_code, 0);
+  const CliResult odo = run_cli({"odometry", "--input", dir + "/seq", "--output", dir + "/est.txt", "--json"}, 300000);
+  ASSERT_EQ(odo.exit_code, 0) << odo.err;
+  const CliResult eval = run_cli({"eval-traj", "--estimate", dir + "/est.txt", "--ground-truth", dir + "/seq/poses.txt", "--json"});
+  ASSERT_EQ(eval.exit_code, 0) << eval.err;
+  const std::size_t at = eval.out.find("\"ate_aligned_pct\": ");
+  ASSERT_NE(at, std::string::npos) << eval.out;
+  const double ate_pct = std::stod(eval.out.substr(at + 19));
+  std::printf("features tunnel, %s sweeps: ATE %.3f %% of path (%s)\n", sweeps.c_str(), ate_pct, odo.out.c_str());
+  EXPECT_LT(ate_pct, max_ate_pct);
 }
 
 TEST(OdometryCli, RealVelodyneAndOusterCaptures) {
