@@ -35,9 +35,11 @@ class Cell:
         self.client, self.unit, self.base = client, unit, base
         self.count = ENCODING + 1  # until the encoding register says how long the map is
 
-    def read(self):
+    def read(self, silence_ok=False):
         r = self.client.read_holding_registers(self.base, self.count, slave=self.unit)
         if r.isError():
+            if silence_ok:
+                return None
             fail("read failed: %s" % r)
         return r.registers
 
@@ -46,11 +48,11 @@ class Cell:
         if r.isError():
             fail("write of offset %d failed: %s" % (offset, r))
 
-    def wait(self, pred, what, timeout_s=5.0):
+    def wait(self, pred, what, timeout_s=5.0, silence_ok=False):
         end = time.monotonic() + timeout_s
         while time.monotonic() < end:
-            m = self.read()
-            if pred(m):
+            m = self.read(silence_ok)
+            if m is not None and pred(m):
                 return m
             time.sleep(0.005)
         fail("timed out waiting for " + what)
@@ -112,7 +114,9 @@ def main():
             fail("cannot connect")
         time.sleep(0.05)
     cell = Cell(client, a.unit, a.base)
-    m = cell.wait(lambda m: m[MAGIC] == 0x4550, "the map (magic 0x4550)")
+    # A serial line has no connection to wait for: until the board has started serving (its
+    # estimator allocates its map first), requests go unanswered, as a PLC polling would see.
+    m = cell.wait(lambda m: m[MAGIC] == 0x4550, "the map (magic 0x4550)", timeout_s=10.0, silence_ok=True)
     cell.count = POSE + 7 * (1 if (m[ENCODING] >> 5) & 3 == 2 else 2)  # docs/register-map.md
     if (m[ENCODING] >> 8) & 3 != ORDER_NAMES[a.order]:
         fail("encoding register says word order %d, board says %s" % ((m[ENCODING] >> 8) & 3, a.order))
