@@ -137,6 +137,7 @@ TEST_F(BinpickCell, TrainLocateCompareWithThePaperAndBadInput) {
   ASSERT_EQ(loc.exit_code, 0) << loc.err;
   std::array<double, 6> sq{};
   int n = 0, success = 0, empty_seen = 0;
+  std::map<std::string, json> camera_T;  // per image, for the hand-eye check below
   std::istringstream lines(loc.out);
   for (std::string line; std::getline(lines, line);) {
     const json j = json::parse(line);
@@ -162,6 +163,7 @@ TEST_F(BinpickCell, TrainLocateCompareWithThePaperAndBadInput) {
     // the camera 500 mm above (cell.yaml): z = 0.5 m - Z.
     const auto T = j["T"];
     EXPECT_NEAR(T[2][3].get<double>(), 0.5 - p[2] / 1000.0, 1e-9);
+    camera_T[name] = T;
   }
   EXPECT_EQ(empty_seen, 1);
   ASSERT_EQ(n, static_cast<int>(labels.size()));
@@ -175,6 +177,30 @@ TEST_F(BinpickCell, TrainLocateCompareWithThePaperAndBadInput) {
   EXPECT_LT(rmse[2], 4.0);
   EXPECT_LT(rmse[3], 1.0);
   EXPECT_GE(success, n / 2);
+
+  // With a hand-eye file the pose goes on into the robot base: T = T_base_cam * T_cam_block and
+  // xyzuvw its X/Y/Z in mm. T_base_cam chosen by hand: a quarter turn about z, then a shift.
+  write_bytes(dir_ + "/HE.yaml",
+              "%YAML:1.0\n---\nT: !!opencv-matrix\n   rows: 4\n   cols: 4\n   dt: d\n"
+              "   data: [ 0., -1., 0., 0.3, 1., 0., 0., -0.2, 0., 0., 1., 0.8, 0., 0., 0., 1. ]\n");
+  const std::string first = labels.begin()->first;
+  const CliResult he = run_cli({"binpick", "locate", "--method", "regression", "--model", model, "--camera", dir_ + "/test/K.yaml",
+                                "--cell", dir_ + "/test/cell.yaml", "--hand-eye", dir_ + "/HE.yaml", "--json",
+                                dir_ + "/test/" + first}, 60000);
+  ASSERT_EQ(he.exit_code, 0) << he.err;
+  const json jb = json::parse(he.out.substr(0, he.out.find('\n')));
+  EXPECT_EQ(jb["frame"], "base");
+  const json& Tc = camera_T.at(first);
+  const double base_x = -Tc[1][3].get<double>() + 0.3, base_y = Tc[0][3].get<double>() - 0.2, base_z = Tc[2][3].get<double>() + 0.8;
+  EXPECT_NEAR(jb["T"][0][3].get<double>(), base_x, 1e-9);
+  EXPECT_NEAR(jb["T"][1][3].get<double>(), base_y, 1e-9);
+  EXPECT_NEAR(jb["T"][2][3].get<double>(), base_z, 1e-9);
+  EXPECT_NEAR(jb["xyzuvw"][0].get<double>(), 1000.0 * base_x, 1e-6);
+  EXPECT_NEAR(jb["xyzuvw"][2].get<double>(), 1000.0 * base_z, 1e-6);
+  const CliResult no_cell = run_cli({"binpick", "locate", "--method", "regression", "--model", model, "--camera",
+                                     dir_ + "/test/K.yaml", "--hand-eye", dir_ + "/HE.yaml", dir_ + "/test/" + first});
+  EXPECT_EQ(no_cell.exit_code, 2);
+  EXPECT_NE(no_cell.err.find("--cell"), std::string::npos) << no_cell.err;
   check_bad_input(dir_);
 }
 

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // edgepose binpick locate: the block's pose in images, by a chosen method (a table of methods:
 // regression here; model-based PnP adds its row). docs/bin-picking-regression.md, "locate".
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -36,7 +38,8 @@ constexpr const char* kUsage =
     "Finds the block in each image and prints its pose. K.yaml is OpenCV FileStorage YAML (camera_matrix,\n"
     "distortion_coefficients, image_width, image_height); every image must have that size.\n"
     "regression: the paper's image variables into the model file's six equations (edgepose binpick train);\n"
-    "xyzuvw is in the stage frame of the training labels (mm, Epson U/V/W degrees, U in [-90, 90)).\n"
+    "xyzuvw is in the stage frame of the training labels (mm, Epson U/V/W degrees, U in [-90, 90)), or in the\n"
+    "robot base frame with --cell and --hand-eye HE.yaml (T then base-from-block).\n"
     "T is built from xyzuvw: stage-from-block, or camera-from-block with --cell (a file with T_cam_stage_m,\n"
     "as edgepose binpick render writes).\n"
     "pnp: the block's top-face corners to sub-pixel accuracy, IPPE + refinement with a floor prior\n"
@@ -140,8 +143,8 @@ bool make_regression_locator(const LocateOptions& o, const Camera& cam, Locator&
     error = "--method regression needs --model model.json";
     return false;
   }
-  if (!o.hand_eye_path.empty()) {
-    error = "--hand-eye is for --method pnp (regression reports the stage frame of its labels)";
+  if (!o.hand_eye_path.empty() && o.cell_path.empty()) {
+    error = "--hand-eye with --method regression needs --cell cell.yaml (the camera-from-stage transform of the labels)";
     return false;
   }
   auto model = bp::LinearPoseModel::load(o.model_path);
@@ -164,6 +167,25 @@ bool make_regression_locator(const LocateOptions& o, const Camera& cam, Locator&
     }
     frame = "camera";
   }
+  // With --hand-eye the camera-from-block pose goes on into the robot base frame, and xyzuvw
+  // with it (Epson numbers of base-from-block), as the PnP method reports.
+  bool in_base = false;
+  Eigen::Matrix4d T_base_cam = Eigen::Matrix4d::Identity();
+  if (!o.hand_eye_path.empty()) {
+#ifdef EDGEPOSE_HAVE_BINPICK_PNP
+    auto he = bp::read_hand_eye(o.hand_eye_path.c_str());
+    if (!he) {
+      error = std::string(he.error().message());
+      return false;
+    }
+    T_base_cam = *he;
+    in_base = true;
+    frame = "base";
+#else
+    error = "--hand-eye is not built into this binary (it comes with the PnP estimator)";
+    return false;
+#endif
+  }
   auto extractor = std::make_shared<bp::BlockFeatureExtractor>();
   bp::BlockFeatureConfig config;
   config.image_width = cam.width;
@@ -173,7 +195,8 @@ bool make_regression_locator(const LocateOptions& o, const Camera& cam, Locator&
     return false;
   }
   auto shared_model = std::make_shared<bp::LinearPoseModel>(std::move(*model));
-  locator = [extractor, shared_model, T_cam_stage_mm](const cv::Mat& image, LocateResult& out, std::string& err) {
+  locator = [extractor, shared_model, T_cam_stage_mm, in_base, T_base_cam](const cv::Mat& image, LocateResult& out,
+                                                                            std::string& err) {
     auto f = extractor->extract(image);
     if (!f) {
       err = std::string(f.error().message());
@@ -191,6 +214,13 @@ bool make_regression_locator(const LocateOptions& o, const Camera& cam, Locator&
     out.xyzuvw = {pose.x_mm, pose.y_mm, pose.z_mm, pose.u_deg, pose.v_deg, pose.w_deg};
     Eigen::Matrix4d T = (T_cam_stage_mm * binpick_sim::stage_from_block(pose)).matrix();
     T.block<3, 1>(0, 3) /= 1000.0;
+#ifdef EDGEPOSE_HAVE_BINPICK_PNP
+    if (in_base) {
+      T = T_base_cam * T;
+      const std::array<double, 6> v = bp::to_xyzuvw_mm_deg(T);
+      std::copy(v.begin(), v.end(), out.xyzuvw.begin());
+    }
+#endif
     out.T = T;
     out.found = true;
     return true;
