@@ -3,6 +3,7 @@
 #   integration_runner_camera         replay-images -> planar-target -> pose file and Modbus (mbpoll)
 #   integration_runner_camera_aravis  arv-fake-gv-camera-0.8 in a network namespace -> aravis -> sink;
 #                                     kill and restart the simulator (RUN_SERIAL, see aravis_tests.cmake)
+#   integration_runner_binpick        binpick render -> replay-images -> binpick-pnp -> pose file
 #   unit_board_camera                 the camera: / planar_target: board schema (needs no OpenCV)
 edgepose_test(unit_board_camera LABEL unit SOURCES unit/board_camera_test.cpp DEPS edgepose::runtime edgepose_test_support)
 #   alloc_runner_frames               the runner's loop: no allocation per frame (an in-memory camera)
@@ -41,4 +42,14 @@ if(TARGET edgepose_aravis_sim)
                              EDGEPOSE_OPENCV_SAMPLES_DIR="${runner_camera_samples}" EDGEPOSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              EDGEPOSE_CLI="$<TARGET_FILE:edgepose>")
   add_dependencies(integration_runner_camera_aravis edgepose)
+endif()
+
+# binpick-pnp through the runner: needs the estimator and the renderer (`edgepose binpick render`).
+if(TARGET edgepose_est_bin_picking_pnp AND TARGET edgepose_binpick_sim)
+  edgepose_test(integration_runner_binpick LABEL integration
+                SOURCES integration/runner_binpick_test.cpp integration/cli_process.cpp
+                DEPS edgepose_test_support edgepose_dep::opencv nlohmann_json::nlohmann_json Eigen3::Eigen)
+  target_include_directories(integration_runner_binpick PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
+  target_compile_definitions(integration_runner_binpick PRIVATE EDGEPOSE_CLI_EMULATOR="${runner_camera_emulator}")
+  add_dependencies(integration_runner_binpick edgepose)
 endif()

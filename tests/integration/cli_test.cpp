@@ -111,7 +111,7 @@ TEST(Cli, ABoardForHardwareThisBinaryLacksSaysWhatIsMissing) {
   const std::string dir = scratch_dir("cli-not-built");
   std::string yaml = host_sim_yaml();
   yaml.replace(yaml.find("backend: replay-pcd"), 19, "backend: libcamera");
-  yaml.replace(yaml.find("kind: scan-centroid"), 19, "kind: binpick-pnp");
+  yaml.replace(yaml.find("kind: scan-centroid"), 19, "kind: binpick-pnp\n  binpick_pnp: {intrinsics: K.yaml}");
   write_bytes(dir + "/board.yaml", yaml);
   expect_one_line_error(run_cli({"run", "--board", dir + "/board.yaml"}, 30000, -1, dir), "backend 'libcamera' is not built into this binary");
 }

@@ -82,7 +82,11 @@ TEST(BoardCamera, RegistryKnowsTheEstimatorsAndWhatTheyRead) {
   EXPECT_EQ(find_estimator("planar-target")->input, BackendRole::frame);
   EXPECT_EQ(find_estimator("scan-centroid")->input, BackendRole::scan);
   ASSERT_NE(find_estimator("binpick-pnp"), nullptr) << "named for the bin-picking helper";
+#if EDGEPOSE_RUNNER_BINPICK_PNP  // edgepose_est_bin_picking_pnp was built (tools/edgepose/CMakeLists.txt)
+  EXPECT_TRUE(find_estimator("binpick-pnp")->built);
+#else
   EXPECT_FALSE(find_estimator("binpick-pnp")->built);
+#endif
   EXPECT_EQ(find_estimator("sift"), nullptr);
 #if EDGEPOSE_HAVE_ARAVIS
   EXPECT_TRUE(find_backend("aravis")->built);

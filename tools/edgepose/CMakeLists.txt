@@ -20,6 +20,10 @@ if(TARGET edgepose_est_planar_target AND EDGEPOSE_HAVE_OPENCV_IMGCODECS)
   target_link_libraries(edgepose_runtime PUBLIC edgepose::est_planar_target edgepose_dep::opencv)
   target_compile_definitions(edgepose_runtime PUBLIC EDGEPOSE_HAVE_PLANAR_TARGET=1)
 endif()
+if(TARGET edgepose_est_bin_picking_pnp)  # the binpick-pnp image estimator (docs/bin-picking-pnp.md)
+  target_link_libraries(edgepose_runtime PUBLIC edgepose::est_bin_picking_pnp)
+  target_compile_definitions(edgepose_runtime PUBLIC EDGEPOSE_RUNNER_BINPICK_PNP=1)
+endif()
 edgepose_target_defaults(edgepose_runtime)
 
 # Which backends this binary has, for `edgepose version`.

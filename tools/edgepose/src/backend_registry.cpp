@@ -54,6 +54,11 @@ constexpr bool kHavePlanarTarget = true;
 #else
 constexpr bool kHavePlanarTarget = false;
 #endif
+#if EDGEPOSE_RUNNER_BINPICK_PNP
+constexpr bool kHaveBinpickPnp = true;
+#else
+constexpr bool kHaveBinpickPnp = false;
+#endif
 
 // The single list of backend names. Known-but-not-built entries let a board for real hardware
 // validate on any machine, and make `edgepose run` say what is missing instead of "unknown".
@@ -84,7 +89,8 @@ constexpr std::array<EstimatorInfo, 4> kEstimators = {{
     {"lidar-odometry", BackendRole::scan, true, ""},
     {"planar-target", BackendRole::frame, kHavePlanarTarget,
      "OpenCV features2d/calib3d/imgcodecs (estimators/grasp/planar_target, EDGEPOSE_WITH_OPENCV)"},
-    {"binpick-pnp", BackendRole::frame, false, "the bin-picking PnP estimator (issue 5, estimators/bin_picking)"},
+    {"binpick-pnp", BackendRole::frame, kHaveBinpickPnp,
+     "OpenCV calib3d/imgproc (estimators/bin_picking, edgepose_est_bin_picking_pnp, EDGEPOSE_WITH_OPENCV)"},
 }};
 
 bool role_matches(BackendRole have, BackendRole want) {

@@ -92,6 +92,27 @@ PlanarTargetSpec parse_planar_target(const YAML::Node& node, const std::string& 
   return p;
 }
 
+// estimator.binpick_pnp: the camera's intrinsics, the block's size, the hand-eye (optional).
+BinpickPnpSpec parse_binpick_pnp(const YAML::Node& node, const std::string& where, const std::string& board_file) {
+  Fields f(node, where);
+  BinpickPnpSpec p;
+  p.intrinsics = resolve(board_file, f.string("intrinsics", true));
+  if (const YAML::Node size = f.get("block_size_mm", false)) {
+    double v[3] = {0, 0, 0};
+    bool ok = size.IsSequence() && size.size() == 3;
+    for (std::size_t i = 0; ok && i < 3; ++i) ok = YAML::convert<double>::decode(size[i], v[i]) && v[i] > 0 && v[i] < 10000;
+    if (!ok || !(v[0] >= v[1])) {
+      Fields::fail_at(f.key("block_size_mm"), "expected [length, width, height] in mm, each in (0, 10000), length >= width, got " +
+                                                  shown(size));
+    }
+    for (std::size_t i = 0; i < 3; ++i) p.block_mm[i] = v[i];
+  }
+  p.hand_eye = resolve(board_file, f.string("hand_eye", false));
+  p.tilt_prior_deg = f.number("tilt_prior_deg", 0, 45, -1.0);
+  f.reject_unknown();
+  return p;
+}
+
 SourceSpec parse_source(const std::string& name, const YAML::Node& node, const std::string& board_file) {
   Fields f(node, "sources." + name);
   SourceSpec s;
@@ -268,6 +289,13 @@ Board parse_board(const YAML::Node& root, const std::string& file) {
     } else if (planar) {
       Fields::fail_at("estimator.planar_target", "applies to kind planar-target only, got kind " + b.estimator.kind);
     }
+    const YAML::Node binpick = f.get("binpick_pnp", false);
+    if (b.estimator.kind == "binpick-pnp") {
+      if (!binpick) Fields::fail_at("estimator.binpick_pnp", "missing (binpick-pnp needs intrinsics)");
+      b.estimator.binpick_pnp = parse_binpick_pnp(binpick, "estimator.binpick_pnp", file);
+    } else if (binpick) {
+      Fields::fail_at("estimator.binpick_pnp", "applies to kind binpick-pnp only, got kind " + b.estimator.kind);
+    }
     f.reject_unknown();
     const SourceSpec* input = nullptr;
     for (const auto& s : b.sources) input = s.name == b.estimator.input ? &s : input;
@@ -277,10 +305,10 @@ Board parse_board(const YAML::Node& root, const std::string& file) {
       Fields::fail_at("estimator.input", b.estimator.kind + " reads " + std::string(role_name(kind->input)) + ", got source '" +
                                              input->name + "' (" + input->backend + ") which gives " + std::string(role_name(gives)));
     }
-    if (b.estimator.kind == "planar-target" && input->camera.present && input->camera.pixel_format != "mono8" &&
+    if ((b.estimator.kind == "planar-target" || b.estimator.kind == "binpick-pnp") && input->camera.present && input->camera.pixel_format != "mono8" &&
         input->camera.pixel_format != "rgb8" && input->camera.pixel_format != "bgr8") {
       Fields::fail_at("sources." + input->name + ".camera.pixel_format",
-                      "planar-target reads mono8, rgb8 or bgr8, got " + input->camera.pixel_format);
+                      b.estimator.kind + " reads mono8, rgb8 or bgr8, got " + input->camera.pixel_format);
     }
   }
 

@@ -74,12 +74,21 @@ struct PlanarTargetSpec {
   int min_inliers = 20;
 };
 
+/// `estimator.binpick_pnp` (estimators/bin_picking, docs/bin-picking-pnp.md): the block and the camera.
+struct BinpickPnpSpec {
+  std::string intrinsics;  ///< K.yaml (OpenCV FileStorage), resolved against the board file
+  double block_mm[3] = {144.0, 20.0, 6.5};  ///< length, width, height of the block (mm)
+  std::string hand_eye;    ///< HE.yaml (T = T_base_cam); "": poses are camera-from-block
+  double tilt_prior_deg = -1.0;  ///< floor prior 1-sigma (deg); < 0: the estimator's default (none)
+};
+
 struct EstimatorSpec {
   std::string kind;    ///< scan: "scan-centroid", "lidar-odometry"; image: "planar-target", "binpick-pnp"
   std::string input;   ///< a source name
   std::size_t min_points = 10;  ///< scan-centroid: fewer points is no_target
   std::string config;  ///< lidar-odometry: settings YAML, resolved against the board file
   PlanarTargetSpec planar_target;  ///< planar-target
+  BinpickPnpSpec binpick_pnp;      ///< binpick-pnp
 };
 
 /// CAN outputs (docs/can.md): node id, the angle convention of the angles frame, heartbeat.

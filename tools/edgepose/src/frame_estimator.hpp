@@ -28,10 +28,10 @@ class FrameEstimator {
   virtual std::uint32_t height() const noexcept = 0;
 };
 
-/// Builds the board's image estimator (`planar-target`): reads the template and the intrinsics
-/// and sizes its workspace. Errors: unsupported (an estimator not built into this binary),
-/// not_found / corrupt_data (template or K.yaml), invalid_argument (a featureless template, a
-/// camera larger than capacities.max_image_width/height).
+/// Builds the board's image estimator (`planar-target`, `binpick-pnp`): reads the template (or
+/// the hand-eye) and the intrinsics and sizes its workspace. Errors: unsupported (an estimator
+/// not built into this binary), not_found / corrupt_data (template, HE.yaml or K.yaml),
+/// invalid_argument (a featureless template, a camera larger than capacities.max_image_width/height).
 core::Result<std::unique_ptr<FrameEstimator>> make_frame_estimator(const Board& board);
 
 }  // namespace edgepose::tools
