@@ -54,10 +54,10 @@ TEST_F(RunnerCamera, RenderedViewsGiveTheirPosesAndAViewWithoutTheTargetGivesNon
   cv::Mat other = cv::imread(baboon_, cv::IMREAD_GRAYSCALE);  // a photograph without the target
   cv::resize(other, other, cv::Size(kWidth, kHeight));
   ASSERT_TRUE(cv::imwrite(dir + "/views/view9.png", other));
-  // Unrelated stills, not a video: every view searched from scratch. (With tracking on, view 1
-  // right after view 0 came out no_target although it is found alone: reported to the
-  // planar-target owner; the shipped board's smooth approach tracks fine.)
-  write_bytes(dir + "/board.yaml", board(dir, "", "", false));
+  // Unrelated stills with tracking on: each view is first searched around the previous one's
+  // pose, and a tracked search whose pose fails must search the whole image again (view 1
+  // after view 0 came out no_target before it did).
+  write_bytes(dir + "/board.yaml", board(dir, "", "", true));
 
   const CliResult r = run_cli({"run", "--board", dir + "/board.yaml", "--json"}, 60000, -1, dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;

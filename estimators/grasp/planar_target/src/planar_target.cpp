@@ -663,6 +663,7 @@ core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate_impl(const
                                        camera_.width, camera_.height));
   }
   Result out;
+  const bool searched_a_track = config_.tracking && have_track_;
   auto est = homography_impl(image, rgb);
   if (!est) return core::fail(est.error());
   out.homography = *est;
@@ -678,6 +679,9 @@ core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate_impl(const
   auto pose = solve_planar_pose(object_m_, image_px_, camera_);
   if (!pose || pose->reproj_px > config_.max_reproj_px) {
     have_track_ = false;
+    // A tracked window can give a homography whose pose fails (the target moved away from the
+    // prediction): search the whole image once before saying no_target.
+    if (searched_a_track && est->tracked) return locate_impl(image, rgb);  // have_track_ is false now: once only
     out.homography.found = false;
     return out;
   }
