@@ -1,23 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "edgepose/est/registration/voxel_map.hpp"
 
-#include "edgepose/est/registration/scan_normals.hpp"
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+
+#include "edgepose/est/registration/scan_normals.hpp"
 
 namespace edgepose::est {
 
 namespace {
 constexpr int kMinShapePoints = 5;
-// A voxel is planar when its smallest spread is well below the middle one (Pauly et al. 2002
-// surface variation); then its normal is trusted for point-to-plane residuals.
-constexpr double kPlanarRatio = 0.1;
-// ...and when the points spread in two directions, not along one curve: a single lidar ring on
-// a curved roof lies in a plane tilted to the surface, and that wrong normal moves with the
-// sensor, pulling the registration towards zero rotation.
-constexpr double kMinSpreadRatio = 0.05;
 // NDT covariances are regularised so the smallest eigenvalue is at least this fraction of the
 // largest (Magnusson 2009, Sec. 6.2), keeping a flat cell's information finite.
 constexpr double kNdtMinEigenRatio = 0.01;
@@ -152,32 +145,38 @@ bool VoxelMap::nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbou
   return found;
 }
 
-bool VoxelMap::fit_normal(const Eigen::Vector3d& q, double radius_m, Eigen::Vector3d& normal) const noexcept {
+VoxelMap::Moments VoxelMap::moments_around(const VoxelKey& key, const Eigen::Vector3d& origin,
+                                           double radius_m) const noexcept {
+  Moments m;
   const double radius_sq = radius_m * radius_m;
-  const VoxelKey center = voxel_of(q, inv_voxel_);
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
-  int n = 0;
   for (int dx = -1; dx <= 1; ++dx) {
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dz = -1; dz <= 1; ++dz) {
-        const std::int32_t slot = index_.find(center + VoxelKey(dx, dy, dz));
+        const std::int32_t slot = index_.find(key + VoxelKey(dx, dy, dz));
         if (slot == VoxelHashIndex::kNone) continue;
         const Record& r = records_[static_cast<std::size_t>(slot)];
         const Eigen::Vector3d* pts = points_of(static_cast<std::size_t>(slot));
         for (int i = 0; i < r.count; ++i) {
-          const Eigen::Vector3d d = pts[i] - q;
+          const Eigen::Vector3d d = pts[i] - origin;
           if (d.squaredNorm() > radius_sq) continue;
-          sum += d;
-          sum_sq.noalias() += d * d.transpose();
-          ++n;
+          m.sum += d;
+          m.sum_sq.noalias() += d * d.transpose();
+          ++m.n;
         }
       }
     }
   }
-  if (n < kMinShapePoints) return false;
+  return m;
+}
+
+Eigen::Matrix3d VoxelMap::Moments::covariance() const noexcept {
   const Eigen::Vector3d mean = sum / n;
-  return plane_normal((sum_sq - n * mean * mean.transpose()) / (n - 1), normal);
+  return (sum_sq - n * mean * mean.transpose()) / (n - 1);
+}
+
+bool VoxelMap::fit_normal(const Eigen::Vector3d& q, double radius_m, Eigen::Vector3d& normal) const noexcept {
+  const Moments m = moments_around(voxel_of(q, inv_voxel_), q, radius_m);
+  return m.n >= kMinShapePoints && plane_normal(m.covariance(), normal);
 }
 
 const VoxelMap::Shape& VoxelMap::shape(std::int32_t voxel) const noexcept {
@@ -194,36 +193,15 @@ const VoxelMap::Shape& VoxelMap::shape(std::int32_t voxel) const noexcept {
   center /= r.count;
   // Moments of the neighbourhood's points within one voxel size of the centroid.
   const double radius = config_.normal_radius_m > 0 ? std::min(config_.normal_radius_m, config_.voxel_m) : config_.voxel_m;
-  const double radius_sq = radius * radius;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
-  int n = 0;
-  for (int dx = -1; dx <= 1; ++dx) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dz = -1; dz <= 1; ++dz) {
-        const std::int32_t slot = index_.find(r.key + VoxelKey(dx, dy, dz));
-        if (slot == VoxelHashIndex::kNone) continue;
-        const Record& nr = records_[static_cast<std::size_t>(slot)];
-        const Eigen::Vector3d* pts = points_of(static_cast<std::size_t>(slot));
-        for (int i = 0; i < nr.count; ++i) {
-          const Eigen::Vector3d d = pts[i] - center;
-          if (d.squaredNorm() > radius_sq) continue;
-          sum += d;
-          sum_sq.noalias() += d * d.transpose();
-          ++n;
-        }
-      }
-    }
-  }
-  if (n < kMinShapePoints) return s;
-  const Eigen::Vector3d mean_d = sum / n;
-  const Eigen::Matrix3d cov = (sum_sq - n * mean_d * mean_d.transpose()) / (n - 1);
+  const Moments m = moments_around(r.key, center, radius);
+  if (m.n < kMinShapePoints) return s;
+  const Eigen::Vector3d mean_d = m.sum / m.n;
+  const Eigen::Matrix3d cov = m.covariance();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(cov);
   const Eigen::Vector3d ev = eig.eigenvalues().cwiseMax(0.0);  // ascending
   s.mean = center + mean_d;
-  s.normal = eig.eigenvectors().col(0);
-  s.planar = ev(0) < kPlanarRatio * ev(1) && ev(1) > kMinSpreadRatio * ev(2);
+  s.planar = plane_normal(cov, s.normal);
   const double floor = std::max(ev(2) * kNdtMinEigenRatio, 1e-6);
   s.information = eig.eigenvectors() * ev.cwiseMax(floor).cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
   s.valid = true;

@@ -136,6 +136,28 @@ bool read_camera(const std::string& path, Camera& cam, std::string& error) {
   return true;
 }
 
+// --hand-eye: base-from-camera from HE.yaml into T_base_cam; `frame` becomes "base". True
+// without the option (T_base_cam and frame untouched, in_base false).
+bool read_base_from_camera(const LocateOptions& o, Eigen::Matrix4d& T_base_cam, bool& in_base, std::string& frame,
+                           std::string& error) {
+  in_base = false;
+  if (o.hand_eye_path.empty()) return true;
+#ifdef EDGEPOSE_HAVE_BINPICK_PNP
+  auto he = bp::read_hand_eye(o.hand_eye_path.c_str());
+  if (!he) {
+    error = std::string(he.error().message());
+    return false;
+  }
+  T_base_cam = *he;
+  in_base = true;
+  frame = "base";
+  return true;
+#else
+  error = "--hand-eye is not built into this binary (it comes with the PnP estimator)";
+  return false;
+#endif
+}
+
 // The paper's method: image variables -> six linear equations (docs/bin-picking-regression.md).
 bool make_regression_locator(const LocateOptions& o, const Camera& cam, Locator& locator, std::string& frame,
                              std::string& error) {
@@ -171,21 +193,7 @@ bool make_regression_locator(const LocateOptions& o, const Camera& cam, Locator&
   // with it (Epson numbers of base-from-block), as the PnP method reports.
   bool in_base = false;
   Eigen::Matrix4d T_base_cam = Eigen::Matrix4d::Identity();
-  if (!o.hand_eye_path.empty()) {
-#ifdef EDGEPOSE_HAVE_BINPICK_PNP
-    auto he = bp::read_hand_eye(o.hand_eye_path.c_str());
-    if (!he) {
-      error = std::string(he.error().message());
-      return false;
-    }
-    T_base_cam = *he;
-    in_base = true;
-    frame = "base";
-#else
-    error = "--hand-eye is not built into this binary (it comes with the PnP estimator)";
-    return false;
-#endif
-  }
+  if (!read_base_from_camera(o, T_base_cam, in_base, frame, error)) return false;
   auto extractor = std::make_shared<bp::BlockFeatureExtractor>();
   bp::BlockFeatureConfig config;
   config.image_width = cam.width;
@@ -248,17 +256,8 @@ bool make_pnp_locator(const LocateOptions& o, const Camera& cam, Locator& locato
   bool in_base = false;
   Eigen::Matrix4d T_base_cam = Eigen::Matrix4d::Identity();
   frame = "camera";
-  if (!o.hand_eye_path.empty()) {
-    auto he = bp::read_hand_eye(o.hand_eye_path.c_str());
-    if (!he) {
-      error = std::string(he.error().message());
-      return false;
-    }
-    T_base_cam = *he;
-    in_base = true;
-    frame = "base";
-    config.floor_up_cam = T_base_cam.topLeftCorner<3, 3>().transpose() * Eigen::Vector3d::UnitZ();
-  }
+  if (!read_base_from_camera(o, T_base_cam, in_base, frame, error)) return false;
+  if (in_base) config.floor_up_cam = T_base_cam.topLeftCorner<3, 3>().transpose() * Eigen::Vector3d::UnitZ();
   auto estimator = std::make_shared<bp::BlockPoseEstimator>(config, intr);
   locator = [estimator, in_base, T_base_cam](const cv::Mat& image, LocateResult& out, std::string& err) {
     auto r = estimator->locate(image);

@@ -76,6 +76,14 @@ class VoxelMap {
     int farthest = 0;  ///< index of the point measured at the longest range
   };
   void rebuild_index() noexcept;
+  /// Sums about `origin` of the points within radius_m of it, in the 3x3x3 voxels around `key`.
+  struct Moments {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
+    int n = 0;
+    Eigen::Matrix3d covariance() const noexcept;  ///< needs n >= 2
+  };
+  Moments moments_around(const VoxelKey& key, const Eigen::Vector3d& origin, double radius_m) const noexcept;
   const Eigen::Vector3d* points_of(std::size_t record) const noexcept {
     return &points_[record * static_cast<std::size_t>(config_.max_points_per_voxel)];
   }
