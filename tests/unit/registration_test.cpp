@@ -200,6 +200,7 @@ TEST(Icp, FeaturesAlongTheCorridorRemoveTheDegeneracy) {
   IcpResult r = align(source, map, Eigen::Isometry3d::Identity(), 1.0, 0.3, cfg);
   for (int k = 0; k < 3; ++k) r = align(source, map, r.T_map_source, 0.5, 0.15, cfg);
   EXPECT_EQ(r.degeneracy.degenerate_count, 0);
+  std::printf("corridor with arches: %.4f m from the truth, %d degenerate, weakest %.5f\n", (r.T_map_source.translation() - truth.translation()).norm(), r.degeneracy.degenerate_count, r.degeneracy.eigenvalues(0));
   EXPECT_LT((r.T_map_source.translation() - truth.translation()).norm(), 0.01);
 }
 

@@ -30,9 +30,9 @@ struct IcpConfig {
   int max_iterations = 30;
   double convergence_step = 1e-4;   ///< stop when |delta| (m, rad) falls below
   /// Eigenvalues below this of the geometric constraint matrix sum(J J^T) / n, J = [n; p x n]
-  /// over correspondences on planar voxels, are degenerate (0 turns the check off). A
+  /// over correspondences with a normal, are degenerate (0 turns the check off). A
   /// direction seen by a fraction f of the normals scores about f (translation, unitless).
-  double degeneracy_threshold = 0.003;
+  double degeneracy_threshold = 0.001;
   double damping = 0.0;  ///< Levenberg-Marquardt-style lambda added to H's diagonal (0: Gauss-Newton)
   /// Point-to-plane pairs whose source and map normals differ by more than acos of this are
   /// not the same surface (a face that came into view beside a mapped one): skipped.
