@@ -7,8 +7,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <opencv2/core.hpp>
+
+#include "calibration_file.hpp"
 
 namespace edgepose::calib {
 
@@ -86,15 +87,8 @@ core::Result<CameraIntrinsics> read_camera_intrinsics(const char* path) {
 
 core::Status write_camera_calibration(const char* path, const CameraCalibration& c) {
   try {
-    cv::FileStorage fs(path, cv::FileStorage::WRITE);
-    if (!fs.isOpened()) {
-      return core::fail(core::make_sys_error(core::Errc::io_error, errno, kWhere, "%s: cannot create file", path));
-    }
-    char when[64] = "";
-    const std::time_t now = std::time(nullptr);
-    std::tm tm_now {};
-    if (localtime_r(&now, &tm_now) != nullptr) std::strftime(when, sizeof when, "%c", &tm_now);
-    fs << "calibration_time" << when;
+    cv::FileStorage fs;
+    if (auto opened = open_calibration_file(path, kWhere, fs); !opened) return opened;
     fs << "nframes" << static_cast<int>(c.views.size());
     fs << "image_width" << c.camera.width;
     fs << "image_height" << c.camera.height;

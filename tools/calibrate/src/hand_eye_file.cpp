@@ -6,9 +6,10 @@
 
 #include <cerrno>
 #include <cstdio>
-#include <ctime>
 #include <opencv2/core.hpp>
 #include <string>
+
+#include "calibration_file.hpp"
 
 namespace edgepose::calib {
 
@@ -31,15 +32,8 @@ core::Status write_hand_eye(const char* path, const HandEyeResult& result, const
                             const PoseCsvFormat& csv_format) {
   const bool in_hand = config.mode == HandEyeMode::eye_in_hand;
   try {
-    cv::FileStorage fs(path, cv::FileStorage::WRITE);
-    if (!fs.isOpened()) {
-      return core::fail(core::make_sys_error(core::Errc::io_error, errno, kWhere, "%s: cannot create file", path));
-    }
-    char when[64] = "";
-    const std::time_t now = std::time(nullptr);
-    std::tm tm_now {};
-    if (localtime_r(&now, &tm_now) != nullptr) std::strftime(when, sizeof when, "%c", &tm_now);
-    fs << "calibration_time" << when;
+    cv::FileStorage fs;
+    if (auto opened = open_calibration_file(path, kWhere, fs); !opened) return opened;
     fs << "mode" << std::string(to_string(config.mode));
     fs << "method" << std::string(to_string(config.method));
     fs << "T_name" << (in_hand ? "T_gripper_cam" : "T_base_cam");
