@@ -26,6 +26,24 @@ using core::Errc;
 using core::fail;
 using core::make_error;
 
+#if EDGEPOSE_HAVE_PLANAR_TARGET || EDGEPOSE_RUNNER_BINPICK_PNP
+namespace {
+// K.yaml of an image estimator, refused when its images would not fit the board's capacities.
+core::Result<est::planar_target::CameraIntrinsics> read_intrinsics_within_capacity(const Board& board,
+                                                                                   const std::string& path) {
+  auto camera = est::planar_target::read_camera_intrinsics(path.c_str());
+  if (!camera) return fail(camera.error());
+  const Capacities& caps = board.capacities;
+  if (static_cast<std::size_t>(camera->width) > caps.max_image_width ||
+      static_cast<std::size_t>(camera->height) > caps.max_image_height) {
+    return fail(make_error(Errc::invalid_argument, "runner", "%s: a %dx%d camera exceeds capacities.max_image_width/height (%zux%zu)",
+                           path.c_str(), camera->width, camera->height, caps.max_image_width, caps.max_image_height));
+  }
+  return camera;
+}
+}  // namespace
+#endif
+
 #if EDGEPOSE_HAVE_PLANAR_TARGET
 namespace {
 namespace pt = est::planar_target;
@@ -63,14 +81,8 @@ class PlanarTargetEstimator final : public FrameEstimator {
 
 core::Result<std::unique_ptr<FrameEstimator>> make_planar_target(const Board& board) {
   const PlanarTargetSpec& spec = board.estimator.planar_target;
-  auto camera = pt::read_camera_intrinsics(spec.intrinsics.c_str());
+  auto camera = read_intrinsics_within_capacity(board, spec.intrinsics);
   if (!camera) return fail(camera.error());
-  const Capacities& caps = board.capacities;
-  if (static_cast<std::size_t>(camera->width) > caps.max_image_width ||
-      static_cast<std::size_t>(camera->height) > caps.max_image_height) {
-    return fail(make_error(Errc::invalid_argument, "runner", "%s: a %dx%d camera exceeds capacities.max_image_width/height (%zux%zu)",
-                           spec.intrinsics.c_str(), camera->width, camera->height, caps.max_image_width, caps.max_image_height));
-  }
   cv::Mat tmpl;
   try {
     tmpl = cv::imread(spec.template_path, cv::IMREAD_GRAYSCALE);
@@ -168,14 +180,8 @@ class BinpickPnpEstimator final : public FrameEstimator {
 
 core::Result<std::unique_ptr<FrameEstimator>> make_binpick_pnp(const Board& board) {
   const BinpickPnpSpec& spec = board.estimator.binpick_pnp;
-  auto camera = est::planar_target::read_camera_intrinsics(spec.intrinsics.c_str());
+  auto camera = read_intrinsics_within_capacity(board, spec.intrinsics);
   if (!camera) return fail(camera.error());
-  const Capacities& caps = board.capacities;
-  if (static_cast<std::size_t>(camera->width) > caps.max_image_width ||
-      static_cast<std::size_t>(camera->height) > caps.max_image_height) {
-    return fail(make_error(Errc::invalid_argument, "runner", "%s: a %dx%d camera exceeds capacities.max_image_width/height (%zux%zu)",
-                           spec.intrinsics.c_str(), camera->width, camera->height, caps.max_image_width, caps.max_image_height));
-  }
   bp::BlockPoseConfig config;
   config.block.length_m = spec.block_mm[0] / 1000.0;
   config.block.width_m = spec.block_mm[1] / 1000.0;
