@@ -59,8 +59,11 @@ TEST(VoxelGrid, KeepsOnePointPerVoxelAndDropsIsolatedOnes) {
   out.reserve(2000);
   const auto counts = grid.downsample(in, 0.1, out);
   EXPECT_EQ(counts.kept, 11U);  // ten 0.1 m cells on the line, one far away
-  EXPECT_EQ(grid.remove_isolated(out, 0.15, 1), 1U);
-  EXPECT_EQ(out.size(), 10U);
+  std::vector<std::int32_t> kept;
+  kept.reserve(out.size());
+  EXPECT_EQ(grid.keep_connected(out, 0.15, 1, kept), 1U);
+  ASSERT_EQ(kept.size(), 10U);
+  EXPECT_EQ(out[static_cast<std::size_t>(kept.back())].x(), out[9].x());  // the line's points, in order
 }
 
 TEST(VoxelMap, NearestIsTheTrueNearestWithinRange) {

@@ -29,7 +29,9 @@ LidarOdometry::LidarOdometry(const Config& config, const Capacity& capacity)
       map_({config.voxel_m, config.max_points_per_voxel, config.map_radius_m, config.normal_radius_m}, capacity.max_map_voxels),
       threshold_({config.threshold.initial_threshold_m, config.threshold.min_motion_m, config.max_range_m,
                   config.threshold.max_threshold_m}) {
-  reserve_all(ws_.points, capacity.max_points);
+  reserve_all(ws_.sample_raw, capacity.max_points);
+  ws_.sample_times.reserve(capacity.max_points);
+  ws_.sample_index.reserve(capacity.max_points);
   reserve_all(ws_.raw_points, capacity.max_points);
   reserve_all(ws_.first_points, capacity.max_points);
   ws_.raw_times.reserve(capacity.max_points);
@@ -79,21 +81,47 @@ std::size_t LidarOdometry::crop(const core::PointsView& sweep) noexcept {
 
 std::size_t LidarOdometry::prepare(std::span<const Eigen::Vector3d> points, std::span<const float> times_s,
                                    const Vector6d& twist_per_s) noexcept {
-  ws_.points.assign(points.begin(), points.end());  // within capacity: no allocation
-  if (config_.deskew) deskew(ws_.points, times_s, twist_per_s);
-  // Two samples of the sweep (KISS-ICP Sec. III-B): a fine one for the map, a coarse one to register.
-  const std::size_t dropped = grid_.downsample(ws_.points, config_.map_sample_m, ws_.map_points).dropped;
-  if (config_.outlier_radius_m > 0) grid_.remove_isolated(ws_.map_points, config_.outlier_radius_m, config_.outlier_min_neighbours);
+  // Two samples of the sweep (KISS-ICP Sec. III-B): a fine one for the map, a coarse one to
+  // register. The fine one is taken from the points as measured and deskewed on its own, so a
+  // second deskew with the measured motion moves the same points again (redeskew()).
+  const std::size_t dropped = grid_.select(points, config_.map_sample_m, ws_.sample_index).dropped;
+  ws_.sample_raw.clear();
+  ws_.sample_times.clear();
+  for (const std::int32_t i : ws_.sample_index) {
+    ws_.sample_raw.push_back(points[static_cast<std::size_t>(i)]);
+    ws_.sample_times.push_back(times_s[static_cast<std::size_t>(i)]);
+  }
+  if (config_.outlier_radius_m > 0) {
+    grid_.keep_connected(ws_.sample_raw, config_.outlier_radius_m, config_.outlier_min_neighbours, ws_.sample_index);
+    std::size_t kept = 0;
+    for (const std::int32_t i : ws_.sample_index) {
+      ws_.sample_raw[kept] = ws_.sample_raw[static_cast<std::size_t>(i)];  // i >= kept: in place
+      ws_.sample_times[kept++] = ws_.sample_times[static_cast<std::size_t>(i)];
+    }
+    ws_.sample_raw.resize(kept);  // shrinking never allocates
+    ws_.sample_times.resize(kept);
+  }
+  ws_.map_points.assign(ws_.sample_raw.begin(), ws_.sample_raw.end());  // within capacity: no allocation
+  if (config_.deskew) deskew(ws_.map_points, ws_.sample_times, twist_per_s);
   // Normals in the sensor frame from the fine sample; the coarse sample carries its points' own.
   normals_.compute(ws_.map_points, ws_.normals);
   grid_.select(ws_.map_points, config_.scan_sample_m, ws_.icp_index);
-  ws_.icp_points.clear();
   ws_.icp_normals.clear();
-  for (const std::int32_t i : ws_.icp_index) {
-    ws_.icp_points.push_back(ws_.map_points[static_cast<std::size_t>(i)]);
-    ws_.icp_normals.push_back(ws_.normals[static_cast<std::size_t>(i)]);
-  }
+  for (const std::int32_t i : ws_.icp_index) ws_.icp_normals.push_back(ws_.normals[static_cast<std::size_t>(i)]);
+  gather_icp_points();
   return dropped;
+}
+
+void LidarOdometry::redeskew(const Vector6d& twist_per_s) noexcept {
+  // The correction is a fraction of a degree: the sample and its normals stay as they are.
+  ws_.map_points.assign(ws_.sample_raw.begin(), ws_.sample_raw.end());
+  deskew(ws_.map_points, ws_.sample_times, twist_per_s);
+  gather_icp_points();
+}
+
+void LidarOdometry::gather_icp_points() noexcept {
+  ws_.icp_points.clear();
+  for (const std::int32_t i : ws_.icp_index) ws_.icp_points.push_back(ws_.map_points[static_cast<std::size_t>(i)]);
 }
 
 std::size_t LidarOdometry::add_to_map(const Eigen::Isometry3d& pose) noexcept {
@@ -172,7 +200,11 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
         prepare(ws_.first_points, ws_.first_times, measured_twist);
         add_to_map(pose_);
       }
-      prepare(ws_.raw_points, ws_.raw_times, measured_twist);
+      if (second_) {
+        prepare(ws_.raw_points, ws_.raw_times, measured_twist);  // its prediction knew nothing: new normals
+      } else {
+        redeskew(measured_twist);
+      }
       icp = register_sweep(icp.T_map_source, result.threshold_m);
     }
   }

@@ -39,7 +39,8 @@ VoxelGrid::Counts VoxelGrid::downsample(std::span<const Eigen::Vector3d> in, dou
   return counts;
 }
 
-std::size_t VoxelGrid::remove_isolated(std::vector<Eigen::Vector3d>& points, double radius_m, int min_neighbours) noexcept {
+std::size_t VoxelGrid::keep_connected(std::span<const Eigen::Vector3d> points, double radius_m, int min_neighbours,
+                                      std::vector<std::int32_t>& kept) noexcept {
   index_.clear();
   const double inv = 1.0 / radius_m;
   std::size_t voxels = 0;
@@ -52,9 +53,9 @@ std::size_t VoxelGrid::remove_isolated(std::vector<Eigen::Vector3d>& points, dou
       counts_[voxels++] = 1;
     }
   }
-  std::size_t kept = 0;
-  for (const Eigen::Vector3d& p : points) {
-    const VoxelKey k = voxel_of(p, inv);
+  kept.clear();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const VoxelKey k = voxel_of(points[i], inv);
     int n = -1;  // the point itself is not its own neighbour
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
@@ -64,11 +65,9 @@ std::size_t VoxelGrid::remove_isolated(std::vector<Eigen::Vector3d>& points, dou
         }
       }
     }
-    if (n >= min_neighbours) points[kept++] = p;
+    if (n >= min_neighbours && kept.size() < kept.capacity()) kept.push_back(static_cast<std::int32_t>(i));
   }
-  const std::size_t removed = points.size() - kept;
-  points.resize(kept);  // shrinking never allocates
-  return removed;
+  return points.size() - kept.size();
 }
 
 }  // namespace edgepose::est

@@ -114,35 +114,46 @@ std::int32_t VoxelMap::voxel_at(const Eigen::Vector3d& q) const noexcept { retur
 bool VoxelMap::nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbour& out) const noexcept {
   const VoxelKey center = voxel_of(q, inv_voxel_);
   double best = max_distance_m * max_distance_m;
-  bool found = false;
+  std::int32_t best_slot = VoxelHashIndex::kNone;
+  int best_i = 0;
+  const auto scan = [&](std::int32_t slot) {
+    const Record& r = records_[static_cast<std::size_t>(slot)];
+    const Eigen::Vector3d* pts = points_of(static_cast<std::size_t>(slot));
+    for (int i = 0; i < r.count; ++i) {
+      const double d = (pts[i] - q).squaredNorm();
+      if (d < best) {
+        best = d;
+        best_slot = slot;
+        best_i = i;
+      }
+    }
+  };
+  // The home voxel first: its nearest point usually bounds the search so tightly that no
+  // neighbour's box can beat it, which saves most of the 26 neighbour lookups.
+  if (const std::int32_t home = index_.find(center); home != VoxelHashIndex::kNone) scan(home);
   const Eigen::Vector3d local = q * inv_voxel_ - center.cast<double>();  // position inside its voxel, [0, 1)^3
+  const double voxel_sq = config_.voxel_m * config_.voxel_m;
   for (int dx = -1; dx <= 1; ++dx) {
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dz = -1; dz <= 1; ++dz) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
         // Distance from q to the neighbour voxel's box: skip it if that already loses.
         const Eigen::Vector3d gap(dx < 0 ? local.x() : (dx > 0 ? 1 - local.x() : 0),
                                   dy < 0 ? local.y() : (dy > 0 ? 1 - local.y() : 0),
                                   dz < 0 ? local.z() : (dz > 0 ? 1 - local.z() : 0));
-        if (gap.squaredNorm() * config_.voxel_m * config_.voxel_m >= best) continue;
-        const std::int32_t slot = index_.find(center + VoxelKey(dx, dy, dz));
-        if (slot == VoxelHashIndex::kNone) continue;
-        const Record& r = records_[static_cast<std::size_t>(slot)];
-        const Eigen::Vector3d* pts = points_of(static_cast<std::size_t>(slot));
-        for (int i = 0; i < r.count; ++i) {
-          const double d = (pts[i] - q).squaredNorm();
-          if (d < best) {
-            best = d;
-            out.point = pts[i];
-            out.normal = normals_[static_cast<std::size_t>(slot) * static_cast<std::size_t>(config_.max_points_per_voxel) + static_cast<std::size_t>(i)].cast<double>();
-            out.voxel = slot;
-            found = true;
-          }
-        }
+        if (gap.squaredNorm() * voxel_sq >= best) continue;
+        if (const std::int32_t slot = index_.find(center + VoxelKey(dx, dy, dz)); slot != VoxelHashIndex::kNone) scan(slot);
       }
     }
   }
+  if (best_slot == VoxelHashIndex::kNone) return false;
+  const std::size_t at = static_cast<std::size_t>(best_slot) * static_cast<std::size_t>(config_.max_points_per_voxel) +
+                         static_cast<std::size_t>(best_i);
+  out.point = points_[at];
+  out.normal = normals_[at].cast<double>();
+  out.voxel = best_slot;
   out.distance_sq = best;
-  return found;
+  return true;
 }
 
 VoxelMap::Moments VoxelMap::moments_around(const VoxelKey& key, const Eigen::Vector3d& origin,

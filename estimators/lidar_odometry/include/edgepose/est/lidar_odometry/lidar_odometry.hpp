@@ -104,8 +104,10 @@ class LidarOdometry {
     std::vector<float> raw_times;
     std::vector<Eigen::Vector3d> first_points; // the first sweep, kept until a velocity is known
     std::vector<float> first_times;
-    std::vector<Eigen::Vector3d> points;       // deskewed
-    std::vector<Eigen::Vector3d> map_points;   // 0.5 voxel sample, added to the map
+    std::vector<std::int32_t> sample_index;    // the map sample as indices into the cropped sweep
+    std::vector<Eigen::Vector3d> sample_raw;   // the map sample as measured
+    std::vector<float> sample_times;
+    std::vector<Eigen::Vector3d> map_points;   // the map sample deskewed, added to the map
     std::vector<Eigen::Vector3d> icp_points;   // 1.5 voxel sample, registered
     std::vector<Eigen::Vector3d> world_points;
     std::vector<Eigen::Vector3f> normals;      // of map_points, sensor then world frame
@@ -114,9 +116,13 @@ class LidarOdometry {
     std::vector<Eigen::Vector3f> icp_normals;  // their normals, sensor frame
   };
   std::size_t crop(const core::PointsView& sweep) noexcept;
-  /// Deskews `points` with the twist and fills the map and registration samples and normals.
+  /// Samples `points` for the map and for registration, deskews the samples with the twist
+  /// and fits their normals.
   std::size_t prepare(std::span<const Eigen::Vector3d> points, std::span<const float> times_s,
                       const Vector6d& twist_per_s) noexcept;
+  /// Deskews the same samples again with a better twist.
+  void redeskew(const Vector6d& twist_per_s) noexcept;
+  void gather_icp_points() noexcept;
   std::size_t add_to_map(const Eigen::Isometry3d& pose) noexcept;
   IcpResult register_sweep(const Eigen::Isometry3d& initial, double threshold_m) const noexcept;
 

@@ -27,10 +27,11 @@ class VoxelGrid {
   /// The same choice as indices into `in`, for data that travels with the points (normals).
   Counts select(std::span<const Eigen::Vector3d> in, double voxel_m, std::vector<std::int32_t>& kept) noexcept;
 
-  /// Radius outlier removal on a grid: keeps points whose 3x3x3 block of `radius_m` voxels
-  /// holds at least `min_neighbours` other points (lone returns from dust or the drone's own
-  /// rotor arms). In place.
-  std::size_t remove_isolated(std::vector<Eigen::Vector3d>& points, double radius_m, int min_neighbours) noexcept;
+  /// Radius outlier removal on a grid: `kept` lists, in order, the points whose 3x3x3 block
+  /// of `radius_m` voxels holds at least `min_neighbours` other points (lone returns from dust
+  /// or the drone's own rotor arms). Returns how many were removed.
+  std::size_t keep_connected(std::span<const Eigen::Vector3d> points, double radius_m, int min_neighbours,
+                             std::vector<std::int32_t>& kept) noexcept;
 
  private:
   VoxelHashIndex index_;
