@@ -103,19 +103,21 @@ std::size_t LidarOdometry::prepare(std::span<const Eigen::Vector3d> points, std:
   }
   ws_.map_points.assign(ws_.sample_raw.begin(), ws_.sample_raw.end());  // within capacity: no allocation
   if (config_.deskew) deskew(ws_.map_points, ws_.sample_times, twist_per_s);
-  // Normals in the sensor frame from the fine sample; the coarse sample carries its points' own.
-  normals_.compute(ws_.map_points, ws_.normals);
+  // Normals in the sensor frame from the fine sample, fitted only where needed: the coarse
+  // sample's here, the map's in add_to_map() for the ~10 % of points the map takes.
+  normals_.index(ws_.map_points);
   grid_.select(ws_.map_points, config_.scan_sample_m, ws_.icp_index);
   ws_.icp_normals.clear();
-  for (const std::int32_t i : ws_.icp_index) ws_.icp_normals.push_back(ws_.normals[static_cast<std::size_t>(i)]);
+  for (const std::int32_t i : ws_.icp_index) ws_.icp_normals.push_back(normals_.normal_at(static_cast<std::size_t>(i)));
   gather_icp_points();
   return dropped;
 }
 
 void LidarOdometry::redeskew(const Vector6d& twist_per_s) noexcept {
-  // The correction is a fraction of a degree: the sample and its normals stay as they are.
+  // The correction is a fraction of a degree: the coarse sample keeps its normals.
   ws_.map_points.assign(ws_.sample_raw.begin(), ws_.sample_raw.end());
   deskew(ws_.map_points, ws_.sample_times, twist_per_s);
+  normals_.index(ws_.map_points);
   gather_icp_points();
 }
 
@@ -132,17 +134,20 @@ std::size_t LidarOdometry::add_to_map(const Eigen::Isometry3d& pose) noexcept {
     ws_.ranges.push_back(static_cast<float>(p.norm()));
   }
   const Eigen::Matrix3f R = pose.linear().cast<float>();
-  for (std::size_t i = 0; i < ws_.normals.size(); ++i) {
-    Eigen::Vector3f& n = ws_.normals[i];
+  ws_.normals.clear();
+  ws_.normals.resize(ws_.map_points.size(), Eigen::Vector3f::Zero());  // within capacity: no allocation
+  for (std::size_t i = 0; i < ws_.map_points.size(); ++i) {
+    if (!map_.accepts(ws_.world_points[i], ws_.ranges[i])) continue;  // the map ignores it: no normal needed
+    const Eigen::Vector3f n = normals_.normal_at(i);
     if (!n.isZero(0)) {
-      n = R * n;
+      ws_.normals[i] = R * n;
       continue;
     }
     // Not a plane in this sweep alone: try the rings earlier sweeps left around it.
     Eigen::Vector3d fitted;
     const double radius = std::clamp(config_.normals.radius_per_range * static_cast<double>(ws_.ranges[i]),
                                      config_.normals.min_radius_m, config_.normals.max_radius_m);
-    if (map_.fit_normal(ws_.world_points[i], std::min(radius, config_.voxel_m), fitted)) n = fitted.cast<float>();
+    if (map_.fit_normal(ws_.world_points[i], std::min(radius, config_.voxel_m), fitted)) ws_.normals[i] = fitted.cast<float>();
   }
   const std::size_t dropped = map_.add(ws_.world_points, ws_.normals, ws_.ranges);
   map_.evict_far_from(pose.translation());

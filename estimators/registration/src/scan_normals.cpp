@@ -33,14 +33,19 @@ ScanNormals::ScanNormals(const Config& config, std::size_t max_points)
       cell_key_(max_points) {}
 
 void ScanNormals::compute(std::span<const Eigen::Vector3d> points, std::vector<Eigen::Vector3f>& normals) noexcept {
-  const std::size_t n = std::min(points.size(), order_.size());
+  index(points);
   normals.clear();
   normals.resize(points.size(), Eigen::Vector3f::Zero());  // within capacity: no allocation
+  for (std::size_t i = 0; i < points_.size(); ++i) normals[i] = normal_at(i);
+}
+
+void ScanNormals::index(std::span<const Eigen::Vector3d> points) noexcept {
+  points_ = points.first(std::min(points.size(), order_.size()));  // beyond capacity: no normal
   index_.clear();
   const double inv = 1.0 / cell_m_;
   std::size_t cells = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const VoxelKey k = voxel_of(points[i], inv);
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const VoxelKey k = voxel_of(points_[i], inv);
     std::int32_t c = index_.find(k);
     if (c == VoxelHashIndex::kNone) {
       c = static_cast<std::int32_t>(cells);
@@ -56,45 +61,48 @@ void ScanNormals::compute(std::span<const Eigen::Vector3d> points, std::vector<E
     cell_start_[c + 1] = cell_start_[c] + cell_fill_[c];
     cell_fill_[c] = 0;
   }
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < points_.size(); ++i) {
     const auto c = static_cast<std::size_t>(cell_of_point_[i]);
     order_[static_cast<std::size_t>(cell_start_[c] + cell_fill_[c]++)] = static_cast<std::int32_t>(i);
   }
+}
 
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d& p = points[i];
-    const double radius = std::clamp(config_.radius_per_range * p.norm(), config_.min_radius_m, config_.max_radius_m);
-    const double radius_sq = radius * radius;
-    const int reach = static_cast<int>(std::ceil(radius * inv - 1e-9));
-    const VoxelKey home = cell_key_[static_cast<std::size_t>(cell_of_point_[i])];
-    // Moments about p itself: the fitted plane passes near the point it is used for.
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
-    int count = 0;
-    for (int dx = -reach; dx <= reach; ++dx) {
-      for (int dy = -reach; dy <= reach; ++dy) {
-        for (int dz = -reach; dz <= reach; ++dz) {
-          const std::int32_t c = index_.find(home + VoxelKey(dx, dy, dz));
-          if (c == VoxelHashIndex::kNone) continue;
-          const auto cu = static_cast<std::size_t>(c);
-          for (std::int32_t k = cell_start_[cu]; k < cell_start_[cu + 1]; ++k) {
-            const Eigen::Vector3d d = points[static_cast<std::size_t>(order_[static_cast<std::size_t>(k)])] - p;
-            if (d.squaredNorm() > radius_sq) continue;
-            sum += d;
-            sum_sq.noalias() += d * d.transpose();
-            ++count;
-          }
+Eigen::Vector3f ScanNormals::normal_at(std::size_t i) const noexcept {
+  if (i >= points_.size()) return Eigen::Vector3f::Zero();
+  const double inv = 1.0 / cell_m_;
+  const Eigen::Vector3d& p = points_[i];
+  const double radius = std::clamp(config_.radius_per_range * p.norm(), config_.min_radius_m, config_.max_radius_m);
+  const double radius_sq = radius * radius;
+  const int reach = static_cast<int>(std::ceil(radius * inv - 1e-9));
+  const VoxelKey home = cell_key_[static_cast<std::size_t>(cell_of_point_[i])];
+  // Moments about p itself: the fitted plane passes near the point it is used for.
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
+  int count = 0;
+  for (int dx = -reach; dx <= reach; ++dx) {
+    for (int dy = -reach; dy <= reach; ++dy) {
+      for (int dz = -reach; dz <= reach; ++dz) {
+        const std::int32_t c = index_.find(home + VoxelKey(dx, dy, dz));
+        if (c == VoxelHashIndex::kNone) continue;
+        const auto cu = static_cast<std::size_t>(c);
+        for (std::int32_t k = cell_start_[cu]; k < cell_start_[cu + 1]; ++k) {
+          const Eigen::Vector3d d = points_[static_cast<std::size_t>(order_[static_cast<std::size_t>(k)])] - p;
+          if (d.squaredNorm() > radius_sq) continue;
+          sum += d;
+          sum_sq.noalias() += d * d.transpose();
+          ++count;
         }
       }
     }
-    if (count < config_.min_points) continue;
-    const Eigen::Vector3d mean = sum / count;
-    Eigen::Vector3d normal;
-    if (plane_normal((sum_sq - count * mean * mean.transpose()) / (count - 1), normal) &&
-        std::abs(normal.dot(p)) >= config_.min_incidence_cos * p.norm()) {
-      normals[i] = normal.cast<float>();
-    }
   }
+  if (count < config_.min_points) return Eigen::Vector3f::Zero();
+  const Eigen::Vector3d mean = sum / count;
+  Eigen::Vector3d normal;
+  if (plane_normal((sum_sq - count * mean * mean.transpose()) / (count - 1), normal) &&
+      std::abs(normal.dot(p)) >= config_.min_incidence_cos * p.norm()) {
+    return normal.cast<float>();
+  }
+  return Eigen::Vector3f::Zero();
 }
 
 }  // namespace edgepose::est

@@ -110,7 +110,7 @@ class LidarOdometry {
     std::vector<Eigen::Vector3d> map_points;   // the map sample deskewed, added to the map
     std::vector<Eigen::Vector3d> icp_points;   // 1.5 voxel sample, registered
     std::vector<Eigen::Vector3d> world_points;
-    std::vector<Eigen::Vector3f> normals;      // of map_points, sensor then world frame
+    std::vector<Eigen::Vector3f> normals;      // of map_points, world frame; zero where the map takes none
     std::vector<float> ranges;                 // of map_points
     std::vector<std::int32_t> icp_index;       // icp_points as indices into map_points
     std::vector<Eigen::Vector3f> icp_normals;  // their normals, sensor frame

@@ -40,8 +40,15 @@ class ScanNormals {
   /// `normals` must have capacity for points.size(); it is overwritten. Never allocates.
   void compute(std::span<const Eigen::Vector3d> points, std::vector<Eigen::Vector3f>& normals) noexcept;
 
+  /// The same one point at a time, for callers that need few of them: index() sorts `points`
+  /// into cells (the span must stay valid and unchanged until the next index()), normal_at(i)
+  /// is then compute()'s normals[i].
+  void index(std::span<const Eigen::Vector3d> points) noexcept;
+  Eigen::Vector3f normal_at(std::size_t i) const noexcept;
+
  private:
   Config config_;
+  std::span<const Eigen::Vector3d> points_;  // of the last index()
   double cell_m_;
   VoxelHashIndex index_;
   std::vector<std::int32_t> cell_of_point_;

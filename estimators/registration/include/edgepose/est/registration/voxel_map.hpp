@@ -32,6 +32,9 @@ class VoxelMap {
   /// errors grow with range). Returns how many points were dropped because the map was full.
   std::size_t add(std::span<const Eigen::Vector3d> points, std::span<const Eigen::Vector3f> normals = {},
                   std::span<const float> ranges = {}) noexcept;
+  /// Whether add() would store a point at `q` measured at `range` now (later points of the
+  /// same add() may fill its voxel first): lets a caller skip work on points the map ignores.
+  bool accepts(const Eigen::Vector3d& q, float range) const noexcept;
   /// Forgets voxels farther than max_distance_m from `center` (rebuilds the index in place).
   void evict_far_from(const Eigen::Vector3d& center) noexcept;
 
@@ -76,6 +79,9 @@ class VoxelMap {
     int farthest = 0;  ///< index of the point measured at the longest range
   };
   void rebuild_index() noexcept;
+  /// Where a point measured at `range` goes in voxel record `r`: a free slot, the farthest
+  /// point's slot when this one was measured at under half its range, or -1 (ignored).
+  int slot_for(const Record& r, std::size_t base, float range) const noexcept;
   /// Sums about `origin` of the points within radius_m of it, in the 3x3x3 voxels around `key`.
   struct Moments {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
