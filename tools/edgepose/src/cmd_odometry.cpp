@@ -16,6 +16,7 @@
 #include "edgepose/hal/replay/file_scan_source.hpp"
 #include "json_line.hpp"
 #include "odometry_config.hpp"
+#include "trajectory_metrics.hpp"
 
 namespace edgepose::tools {
 
@@ -24,11 +25,14 @@ namespace {
 constexpr const char* kUsage =
     "usage: edgepose odometry --input PATH [--format kitti|pcd|ply|pcap] [--lidar vlp16|hdl32e|os1 --meta M.json]\n"
     "                         [--method icp-p2p|icp-p2l|ndt] [--mode f2f|map] [--config odometry.yaml]\n"
-    "                         --output poses.txt [--json]\n\n"
+    "                         [--prior PRIOR.txt] --output poses.txt [--json]\n\n"
     "Runs lidar odometry over a sequence (a folder of sweeps, or a KITTI sequence folder with velodyne/\n"
     "and times.txt) and writes one KITTI pose line per sweep (row-major 3x4, the first identity).\n"
     "Prints frames, median and p99 ms per sweep and the degenerate-frame count at the end (with --json\n"
-    "as one JSON object on stdout's last line). Options override the config file.";
+    "as one JSON object on stdout's last line). Options override the config file.\n"
+    "--prior: an external motion estimate (a flight controller's IMU / flow odometry) as KITTI poses,\n"
+    "one line per sweep; the motion between its lines replaces the constant-velocity prediction and\n"
+    "is what the estimate keeps along degenerate directions (tunnel-sim writes one as prior.txt).";
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
@@ -47,7 +51,7 @@ void progress(std::size_t done, std::size_t total, double ms) {
 }  // namespace
 
 int cmd_odometry(int argc, char** argv) {
-  const CliArgs args(argc, argv, 2, {"--json", "--help"}, {"--input", "--format", "--method", "--mode", "--config", "--output", "--lidar", "--meta"});
+  const CliArgs args(argc, argv, 2, {"--json", "--help"}, {"--input", "--format", "--method", "--mode", "--config", "--output", "--lidar", "--meta", "--prior"});
   if (args.flag("--help")) {
     std::puts(kUsage);
     return kExitOk;
@@ -71,6 +75,13 @@ int cmd_odometry(int argc, char** argv) {
   if (auto m = args.option("--mode")) {
     if (*m != "f2f" && *m != "map") return usage_error("--mode: expected f2f or map, got '" + *m + "'");
     config.mode = *m == "f2f" ? est::LidarOdometry::Mode::frame_to_frame : est::LidarOdometry::Mode::frame_to_map;
+  }
+
+  Trajectory prior;
+  if (auto p = args.option("--prior")) {
+    auto read = read_kitti_poses(*p);
+    if (!read) return usage_error(std::string(read.error().message()));
+    prior = std::move(*read);
   }
 
   const std::string input = *args.option("--input");
@@ -121,8 +132,15 @@ int cmd_odometry(int argc, char** argv) {
       if (tty) std::fputc('\n', stderr);
       return usage_error(std::string(scan.error().message()));
     }
+    const std::size_t sweep = ms.size();
+    if (!prior.empty() && sweep >= prior.size()) {
+      std::fclose(out);
+      return usage_error("--prior: " + std::to_string(prior.size()) + " poses, but the input has more sweeps");
+    }
+    std::optional<est::LidarOdometry::Prior> motion;
+    if (!prior.empty() && sweep > 0) motion = est::LidarOdometry::Prior{prior[sweep - 1].inverse() * prior[sweep]};
     const auto t0 = std::chrono::steady_clock::now();
-    const auto result = odometry.update(scan->view);
+    const auto result = odometry.update(scan->view, motion);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     (void)source->release(*scan);
     if (result.status == core::PoseStatus::degenerate) ++degenerate;

@@ -17,7 +17,8 @@ int cmd_tunnel_sim(int argc, char** argv) {
     std::puts("usage: edgepose tunnel-sim --preset features|featureless|mixed --out DIR [--sweeps N]\n"
               "                           [--lidar vlp16|hdl32] [--seed S] [--no-distortion]\n\n"
               "Ray-casts a spinning lidar through a parametric mine roadway along a quadrotor flight and\n"
-              "writes DIR/velodyne/NNNNNN.bin, DIR/poses.txt (exact, first sweep = identity), DIR/times.txt.\n"
+              "writes DIR/velodyne/NNNNNN.bin, DIR/poses.txt (exact, first sweep = identity), DIR/times.txt\n"
+              "and DIR/prior.txt (a flight controller's motion estimate: 5 % long, noisy; for odometry --prior).\n"
               "Without --sweeps the whole flight is written. See tools/tunnel_sim/README.md for the presets.");
     return kExitOk;
   }

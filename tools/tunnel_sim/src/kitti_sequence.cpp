@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "edgepose/tunnel_sim/kitti_sequence.hpp"
 
+#include "edgepose/tunnel_sim/motion_prior.hpp"
+
 #include <cerrno>
 #include <climits>
 #include <cstdio>
@@ -33,6 +35,14 @@ core::Status finish(File f, const std::string& path) {
   }
   return {};
 }
+/// One KITTI pose line: the row-major 3x4 of T.
+void write_pose_line(std::FILE* f, const Eigen::Isometry3d& T) {
+  const Eigen::Matrix4d M = T.matrix();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) std::fprintf(f, c + r == 0 ? "%.9e" : " %.9e", M(r, c));
+  }
+  std::fputc('\n', f);
+}
 }  // namespace
 
 core::Status write_kitti_sequence(const SimConfig& config, const std::string& dir, int sweeps) {
@@ -51,6 +61,9 @@ core::Status write_kitti_sequence(const SimConfig& config, const std::string& di
   if (!poses) return core::fail(poses.error());
   auto times = open_for_write(dir + "/times.txt");
   if (!times) return core::fail(times.error());
+  auto prior = open_for_write(dir + "/prior.txt");
+  if (!prior) return core::fail(prior.error());
+  Eigen::Isometry3d prior_pose = Eigen::Isometry3d::Identity();
 
   std::vector<core::Point> points;
   std::vector<float> packed;
@@ -66,14 +79,13 @@ core::Status write_kitti_sequence(const SimConfig& config, const std::string& di
     std::fwrite(packed.data(), sizeof(float), packed.size(), bin->get());
     EDGEPOSE_TRY(finish(std::move(*bin), path));
 
-    const Eigen::Matrix4d T = sim.ground_truth(i).matrix();
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 4; ++c) std::fprintf(poses->get(), c + r == 0 ? "%.9e" : " %.9e", T(r, c));
-    }
-    std::fputc('\n', poses->get());
+    write_pose_line(poses->get(), sim.ground_truth(i));
+    prior_pose = prior_pose * prior_delta(sim, i, MotionPriorConfig{});
+    write_pose_line(prior->get(), prior_pose);
     std::fprintf(times->get(), "%.6e\n", stats.t_start_s);
   }
   EDGEPOSE_TRY(finish(std::move(*poses), dir + "/poses.txt"));
+  EDGEPOSE_TRY(finish(std::move(*prior), dir + "/prior.txt"));
   return finish(std::move(*times), dir + "/times.txt");
 }
 

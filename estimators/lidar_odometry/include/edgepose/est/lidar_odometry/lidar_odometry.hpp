@@ -34,10 +34,11 @@ class LidarOdometry {
     /// Box around the sensor to drop (the airframe), in the lidar frame; empty when min >= max.
     Eigen::Vector3d self_box_min_m = Eigen::Vector3d(-0.3, -0.3, -0.3);
     Eigen::Vector3d self_box_max_m = Eigen::Vector3d(0.3, 0.3, 0.3);
-    /// Map voxel: also the neighbourhood each surface normal is fitted to. Large voxels with many
-    /// points give unbiased normals; one sweep's ring lines alone do not.
-    double voxel_m = 1.0;
-    int max_points_per_voxel = 100;
+    /// Map voxel: the unit of the nearest-neighbour search, of the points kept (one per
+    /// map_sample_m cell of a wall fills it) and of NDT's cells. 0.5 m x 25 points searches 4x
+    /// fewer points per query than 1 m x 100 and scored better (docs/lidar-odometry.md).
+    double voxel_m = 0.5;
+    int max_points_per_voxel = 25;
     double normal_radius_m = 0.0;  ///< NDT cells' fit radius (0: voxel_m)
     ScanNormals::Config normals;   ///< each map point's normal, from its own sweep
     double kernel_scale_m = 0.0;   ///< robust kernel width; 0: a third of the correspondence threshold (KISS-ICP)
