@@ -38,6 +38,10 @@ build_host() {
 case "${1:-}" in
   demo)
     build_host
+    if [[ ! -f out/host-sim-tunnel/poses.txt ]]; then
+      log "edgepose tunnel-sim: 100 sweeps of a featured mine roadway -> out/host-sim-tunnel"
+      build/host-sim/tools/edgepose/edgepose tunnel-sim --preset features --sweeps 100 --out out/host-sim-tunnel
+    fi
     log "edgepose run --board boards/host-sim/board.yaml (poses -> out/host-sim-poses.csv)"
     build/host-sim/tools/edgepose/edgepose run --board boards/host-sim/board.yaml
     ;;

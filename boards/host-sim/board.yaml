@@ -1,7 +1,7 @@
 # host-sim: the default board. Runs on any Linux host with replay sources and file outputs,
 # no hardware. Input paths are relative to this file; output paths to the working directory.
 board: host-sim
-description: Simulated board on the build host; replays shipped scans into the placeholder estimator
+description: Simulated board on the build host; a drone's lidar odometry over a simulated mine roadway
 arch: x86_64
 backends:
   opencv: auto
@@ -15,15 +15,16 @@ capacities:
   max_file_bytes: 16777216
   buffers: 4
 sources:
+  # A VLP-16 flying a featured roadway at 10 Hz, written by `bash tools/dev.sh demo`
+  # (edgepose tunnel-sim --preset features --sweeps 100 --out out/host-sim-tunnel).
   lidar:
-    backend: replay-pcd
-    path: data/scans
+    backend: replay-kitti
+    path: ../../out/host-sim-tunnel/velodyne
     rate_hz: 10
-    loop: true
+    loop: false
 estimator:
-  kind: scan-centroid
+  kind: lidar-odometry
   input: lidar
-  min_points: 50
 outputs:
   - kind: pose-file
     path: out/host-sim-poses.csv
@@ -39,4 +40,3 @@ outputs:
 runner:
   status_period_ms: 1000
   acquire_timeout_ms: 500
-  max_frames: 50

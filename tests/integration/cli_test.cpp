@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <sstream>
+#include <vector>
 
 #include "cli_process.hpp"
 #include "test_files.hpp"
@@ -14,12 +15,30 @@ namespace {
 
 std::string board(const std::string& name) { return std::string(EDGEPOSE_SOURCE_DIR) + "/boards/" + name + "/board.yaml"; }
 
+constexpr const char* kHostSimPath = "path: ../../out/host-sim-tunnel/velodyne";
+
+void replace_once(std::string& text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+}
+
+// The simulated roadway the host-sim board replays (the demo writes it with the same command).
+const std::string& host_sim_tunnel() {
+  static const std::string dir = [] {
+    const std::string d = scratch_dir("cli-host-sim-tunnel");
+    EXPECT_EQ(run_cli({"tunnel-sim", "--preset", "features", "--sweeps", "15", "--out", d}, 60000).exit_code, 0);
+    return d;
+  }();
+  return dir;
+}
+
 // The host-sim board as a string that runs from any folder, its Modbus server on an ephemeral
 // port (tests run in parallel; the shipped board's fixed 1502 would collide).
 std::string host_sim_yaml() {
   std::string yaml = read_bytes(board("host-sim"));
-  yaml.replace(yaml.find("path: data/scans"), 16, "path: " + std::string(EDGEPOSE_SOURCE_DIR) + "/boards/host-sim/data/scans");
-  yaml.replace(yaml.find("port: 1502"), 10, "port: 0");
+  replace_once(yaml, kHostSimPath, "path: " + host_sim_tunnel() + "/velodyne");
+  replace_once(yaml, "port: 1502", "port: 0");
   return yaml;
 }
 
@@ -72,13 +91,32 @@ TEST(Cli, HostSimRunsAndWritesOnePoseLinePerFrame) {
   }
   EXPECT_EQ(ok, 12);
   EXPECT_EQ(lost, 1) << "the final status-only message";
+  // The odometry's pose, not a placeholder: sweep 11 where the simulator flew. Height is the
+  // weakest direction in the roadway (6 cm off here, docs/lidar-odometry.md): 10 cm allowed.
+  const std::string row = read_bytes(dir + "/out/host-sim-poses.csv");
+  const std::size_t at = row.find("\n11,");
+  ASSERT_NE(at, std::string::npos);
+  std::istringstream fields(row.substr(at + 1, row.find('\n', at + 1) - at - 1));
+  std::vector<std::string> f;
+  for (std::string v; std::getline(fields, v, ',');) f.push_back(v);
+  ASSERT_GT(f.size(), 9U);
+  std::istringstream poses(read_bytes(host_sim_tunnel() + "/poses.txt"));
+  std::string truth;
+  for (int i = 0; i <= 11; ++i) std::getline(poses, truth);
+  std::istringstream t(truth);
+  double m[12];
+  for (double& v : m) t >> v;
+  EXPECT_GT(m[3], 2.0) << "the drone flew along the roadway";
+  EXPECT_NEAR(std::stod(f[7]), m[3], 0.1);
+  EXPECT_NEAR(std::stod(f[8]), m[7], 0.1);
+  EXPECT_NEAR(std::stod(f[9]), m[11], 0.1);
 }
 
 TEST(Cli, SigtermStopsARunCleanlyWithAFinalStatus) {
   const std::string dir = scratch_dir("cli-sigterm");
-  // host-sim without a frame limit: only the signal ends it.
+  // host-sim replaying in a loop: only the signal ends it.
   std::string yaml = host_sim_yaml();
-  yaml.replace(yaml.find("max_frames: 50"), 14, "max_frames: 0");
+  replace_once(yaml, "loop: false", "loop: true");
   write_bytes(dir + "/endless.yaml", yaml);
   const CliResult r = run_cli({"run", "--board", dir + "/endless.yaml", "--json"}, 20000, 1500, dir);
   EXPECT_EQ(r.signal, 0) << "handled, not killed";
@@ -102,7 +140,7 @@ TEST(Cli, WrongBoardFilesGiveOneLineNamingTheFile) {
 TEST(Cli, AMissingReplayFolderIsAOneLineConfigureError) {
   const std::string dir = scratch_dir("cli-missing-replay");
   std::string yaml = read_bytes(board("host-sim"));
-  yaml.replace(yaml.find("path: data/scans"), 16, "path: no/such/scans");
+  replace_once(yaml, kHostSimPath, "path: no/such/scans");
   write_bytes(dir + "/board.yaml", yaml);
   expect_one_line_error(run_cli({"run", "--board", dir + "/board.yaml"}, 30000, -1, dir), "no/such/scans: no such file or folder");
 }
@@ -110,8 +148,8 @@ TEST(Cli, AMissingReplayFolderIsAOneLineConfigureError) {
 TEST(Cli, ABoardForHardwareThisBinaryLacksSaysWhatIsMissing) {
   const std::string dir = scratch_dir("cli-not-built");
   std::string yaml = host_sim_yaml();
-  yaml.replace(yaml.find("backend: replay-pcd"), 19, "backend: libcamera");
-  yaml.replace(yaml.find("kind: scan-centroid"), 19, "kind: binpick-pnp\n  binpick_pnp: {intrinsics: K.yaml}");
+  replace_once(yaml, "backend: replay-kitti", "backend: libcamera");
+  replace_once(yaml, "kind: lidar-odometry", "kind: binpick-pnp\n  binpick_pnp: {intrinsics: K.yaml}");
   write_bytes(dir + "/board.yaml", yaml);
   expect_one_line_error(run_cli({"run", "--board", dir + "/board.yaml"}, 30000, -1, dir), "backend 'libcamera' is not built into this binary");
 }

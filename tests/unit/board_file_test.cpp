@@ -26,12 +26,14 @@ TEST(BoardFile, HostSimReadsWhatItSays) {
   ASSERT_TRUE(b);
   EXPECT_EQ(b->arch, "x86_64");
   ASSERT_EQ(b->sources.size(), 1U);
-  EXPECT_EQ(b->sources[0].backend, "replay-pcd");
-  EXPECT_NE(b->sources[0].path.find("boards/host-sim/data/scans"), std::string::npos) << "resolved against the board file";
+  EXPECT_EQ(b->sources[0].backend, "replay-kitti");
+  EXPECT_NE(b->sources[0].path.find("out/host-sim-tunnel/velodyne"), std::string::npos)
+      << "resolved against the board file";
+  EXPECT_EQ(b->estimator.kind, "lidar-odometry");
   EXPECT_DOUBLE_EQ(b->sources[0].rate_hz, 10.0);
   EXPECT_EQ(b->estimator.input, "lidar");
   EXPECT_EQ(b->outputs.at(0).kind, "pose-file");
-  EXPECT_EQ(b->runner.max_frames, 50U);
+  EXPECT_EQ(b->runner.max_frames, 0U) << "until the end of the data";
   EXPECT_EQ(b->backends.at("aravis"), BackendMode::off);
 }
 

@@ -51,6 +51,7 @@ int cmd_run(int argc, char** argv) {
       return kExitUsage;
     }
   }
+  install_signal_handlers();  // before the pipeline is built: a stop request during setup is honoured too
   auto board = load_board(*args.option("--board"));
   if (!board) {
     std::fprintf(stderr, "edgepose run: %s\n", board.error().message().data());
@@ -61,7 +62,6 @@ int cmd_run(int argc, char** argv) {
     std::fprintf(stderr, "edgepose run: %s: %s\n", board->file.c_str(), runner.error().message().data());
     return kExitUsage;
   }
-  install_signal_handlers();
   auto summary = (*runner)->run(g_stop, max_frames, args.flag("--quiet") ? nullptr : stderr);
   if (!summary) {
     std::fprintf(stderr, "edgepose run: stopped on a fault: %s\n", summary.error().message().data());
