@@ -16,3 +16,13 @@ target_link_libraries(bench_registration PRIVATE edgepose::est_registration edge
 target_include_directories(bench_registration SYSTEM PRIVATE ${PCL_INCLUDE_DIR})
 add_test(NAME bench_registration COMMAND bench_registration)
 set_tests_properties(bench_registration PROPERTIES LABELS bench TIMEOUT 600)
+
+# Tunnel-sequence odometry against PCL (tools/bench/run_tunnel_bench.sh). The ATE alignment is
+# the CLI's eval-traj code (tools/edgepose/src/trajectory_metrics.cpp), compiled in unchanged.
+add_executable(bench_tunnel_odometry tunnel_odometry_bench.cpp ${PROJECT_SOURCE_DIR}/tools/edgepose/src/trajectory_metrics.cpp)
+target_link_libraries(bench_tunnel_odometry PRIVATE edgepose::est_lidar_odometry edgepose::tunnel_sim ${pcl_libs}
+                      ${FLANN_CPP_LIBRARY} ${LZ4_LIBRARY})
+target_include_directories(bench_tunnel_odometry PRIVATE ${PROJECT_SOURCE_DIR}/tools/edgepose/src)
+target_include_directories(bench_tunnel_odometry SYSTEM PRIVATE ${PCL_INCLUDE_DIR})
+add_test(NAME bench_tunnel_odometry COMMAND bench_tunnel_odometry)
+set_tests_properties(bench_tunnel_odometry PROPERTIES LABELS bench TIMEOUT 1200 ENVIRONMENT OMP_NUM_THREADS=1)
