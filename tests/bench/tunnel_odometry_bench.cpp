@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <functional>
 #include <memory>
 #include <sstream>
@@ -89,7 +90,17 @@ Sequence simulate(const std::string& name, int count) {
 }
 
 // One method: takes a sweep, returns the lidar pose in the first sweep's frame.
-using Step = std::function<Eigen::Isometry3d(const std::vector<Point>&, std::int64_t stamp_ns)>;
+struct Estimate {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  bool degenerate = false;  // ours only: degenerate_axes != 0
+};
+using Step = std::function<Estimate(const std::vector<Point>&, std::int64_t stamp_ns)>;
+
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
 
 Cloud::Ptr crop_to_pcl(const std::vector<Point>& sweep) {
   Cloud::Ptr c(new Cloud);
@@ -137,7 +148,7 @@ Step pcl_chain(std::function<std::pair<SourceT, TargetT>(const std::vector<Point
     const Eigen::Quaterniond q(Eigen::Matrix3d(T.linear()));
     T.linear() = q.normalized().toRotationMatrix();
     state->pose = T.matrix();
-    return T;
+    return Estimate{T, false};
   };
 }
 
@@ -185,13 +196,15 @@ Step ours(edgepose::est::LidarOdometry::Mode mode) {
     using namespace edgepose::core;
     PointsView view{sweep, static_cast<std::uint8_t>(kFieldXyz | kFieldIntensity | kFieldTime | kFieldRing), {}};
     view.meta.stamp.t_sample_ns = stamp_ns;
-    return odometry->update(view).T_world_lidar;
+    const auto result = odometry->update(view);
+    return Estimate{result.T_world_lidar, result.degenerate_axes != 0};
   };
 }
 
 struct Row {
   std::string name;
-  double median_ms = 0, p99_ms = 0;
+  double median_ms = 0, p99_ms = 0, cpu_median_ms = 0;
+  int degenerate = 0;
   edgepose::tools::TrajectoryErrors start, mid;
 };
 
@@ -210,16 +223,25 @@ bool selected(const std::string& name) {
 void run(std::vector<Row>& rows, const std::string& name, const Sequence& seq, const std::function<Step()>& make) {
   if (!selected(name)) return;
   const Step step = make();
-  std::vector<double> ms;
+  std::vector<double> ms, cpu;
   Trajectory estimate;
+  Row r;
   for (std::size_t i = 0; i < seq.sweeps.size(); ++i) {
+    const double c0 = thread_cpu_ms();
     const auto t0 = std::chrono::steady_clock::now();
-    estimate.push_back(step(seq.sweeps[i], seq.stamps_ns[i]));
+    const Estimate e = step(seq.sweeps[i], seq.stamps_ns[i]);
     const double elapsed = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (i > 0) ms.push_back(elapsed);  // sweep 0 registers nothing
+    const double c1 = thread_cpu_ms();
+    estimate.push_back(e.T);
+    r.degenerate += e.degenerate ? 1 : 0;
+    if (i > 0) {  // sweep 0 registers nothing
+      ms.push_back(elapsed);
+      cpu.push_back(c1 - c0);
+    }
   }
   std::sort(ms.begin(), ms.end());
-  Row r;
+  std::sort(cpu.begin(), cpu.end());
+  r.cpu_median_ms = cpu[cpu.size() / 2];
   r.name = name;
   r.median_ms = ms[ms.size() / 2];
   r.p99_ms = ms[std::min(ms.size() - 1, static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(ms.size()))) - 1)];
@@ -294,12 +316,14 @@ void benchmark(const Sequence& seq) {
   for (const Row& r : rows) {
     if (r.name == "PCL ICP point-to-plane") p2l_ms = r.median_ms;
   }
-  std::printf("| method | ms median | ms p99 | ATE %% (start truth) | ATE %% (mid truth) | final drift m | PCL p2l ms / this ms |\n");
-  std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+  std::printf("| method | ms median | ms p99 | CPU ms median | ATE %% (start truth) | ATE %% (mid truth) | final drift m | PCL p2l ms / this ms | degenerate sweeps |\n");
+  std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
   for (const Row& r : rows) {
-    std::printf("| %s | %.1f | %.1f | %.3f | %.3f | %.3f | %.1fx |\n", r.name.c_str(), r.median_ms, r.p99_ms,
+    const bool ours_row = r.name.rfind("edgepose", 0) == 0;
+    std::printf("| %s | %.1f | %.1f | %.1f | %.3f | %.3f | %.3f | %.1fx | %s |\n", r.name.c_str(), r.median_ms, r.p99_ms, r.cpu_median_ms,
                 100.0 * r.start.ate_rmse_aligned_m / r.start.path_length_m, 100.0 * r.mid.ate_rmse_aligned_m / r.mid.path_length_m,
-                r.start.final_drift_m, p2l_ms > 0 ? p2l_ms / r.median_ms : 0.0);
+                r.start.final_drift_m, p2l_ms > 0 ? p2l_ms / r.median_ms : 0.0,
+                ours_row ? std::to_string(r.degenerate).c_str() : "-");
   }
   std::fflush(stdout);
 }
@@ -318,7 +342,8 @@ int main(int argc, char** argv) {
   std::printf("tunnel odometry vs PCL 1.13, one thread. PCL inputs: range crop %.1f-%.1f m, pcl::VoxelGrid source %.2f m,\n"
               "target (previous sweep) %.2f m, max correspondence %.1f m, %d iterations max, constant-velocity guess;\n"
               "point-to-plane normals k=%d on the target; NDT 1.0 m cells, step 0.1. Timed per sweep: conversion,\n"
-              "crop, downsampling, normals / covariances, trees and registration (ours: update()).\n",
+              "crop, downsampling, normals / covariances, trees and registration (ours: update()); wall time,\n"
+              "and the thread's CPU time (less sensitive to a shared machine's load).\n",
               kMinRange, kMaxRange, kSourceLeaf, kTargetLeaf, kMaxCorrespondence, kMaxIterations, kNormalK);
   for (std::string name; std::getline(presets, name, ',');) {
     if (name.empty()) continue;
