@@ -6,8 +6,8 @@
 //
 // Usage: bench_tunnel_odometry [SWEEPS [PRESETS]]   (or env EDGEPOSE_BENCH_SWEEPS / _PRESETS)
 //   SWEEPS   sweeps per sequence (default 120; 30 for a quick run)
-//   PRESETS  comma list of features, mixed (default "features,mixed")
-// "mixed" starts 10 m before the smooth featureless stretch, so its sweeps cover that stretch.
+//   PRESETS  comma list of features, mixed, each optionally NAME:SWEEPS (default "features,mixed:260")
+// "mixed" starts 10 m before its 40 m smooth featureless stretch; 260 sweeps (52 m) cross it.
 #include <pcl/common/io.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/voxel_grid.h>
@@ -205,6 +205,7 @@ struct Row {
   std::string name;
   double median_ms = 0, p99_ms = 0, cpu_median_ms = 0;
   int degenerate = 0;
+  int backward = 0;  // sweeps whose estimated step points against the true direction of travel
   edgepose::tools::TrajectoryErrors start, mid;
 };
 
@@ -238,6 +239,11 @@ void run(std::vector<Row>& rows, const std::string& name, const Sequence& seq, c
       ms.push_back(elapsed);
       cpu.push_back(c1 - c0);
     }
+  }
+  for (std::size_t i = 1; i < estimate.size(); ++i) {
+    const Eigen::Vector3d step_est = estimate[i].translation() - estimate[i - 1].translation();
+    const Eigen::Vector3d step_true = seq.truth_start[i].translation() - seq.truth_start[i - 1].translation();
+    r.backward += step_est.dot(step_true) < 0 ? 1 : 0;
   }
   std::sort(ms.begin(), ms.end());
   std::sort(cpu.begin(), cpu.end());
@@ -316,13 +322,13 @@ void benchmark(const Sequence& seq) {
   for (const Row& r : rows) {
     if (r.name == "PCL ICP point-to-plane") p2l_ms = r.median_ms;
   }
-  std::printf("| method | ms median | ms p99 | CPU ms median | ATE %% (start truth) | ATE %% (mid truth) | final drift m | PCL p2l ms / this ms | degenerate sweeps |\n");
-  std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+  std::printf("| method | ms median | ms p99 | CPU ms median | ATE %% (start truth) | ATE %% (mid truth) | final drift m | PCL p2l ms / this ms | backward steps | degenerate sweeps |\n");
+  std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
   for (const Row& r : rows) {
     const bool ours_row = r.name.rfind("edgepose", 0) == 0;
-    std::printf("| %s | %.1f | %.1f | %.1f | %.3f | %.3f | %.3f | %.1fx | %s |\n", r.name.c_str(), r.median_ms, r.p99_ms, r.cpu_median_ms,
+    std::printf("| %s | %.1f | %.1f | %.1f | %.3f | %.3f | %.3f | %.1fx | %d | %s |\n", r.name.c_str(), r.median_ms, r.p99_ms, r.cpu_median_ms,
                 100.0 * r.start.ate_rmse_aligned_m / r.start.path_length_m, 100.0 * r.mid.ate_rmse_aligned_m / r.mid.path_length_m,
-                r.start.final_drift_m, p2l_ms > 0 ? p2l_ms / r.median_ms : 0.0,
+                r.start.final_drift_m, p2l_ms > 0 ? p2l_ms / r.median_ms : 0.0, r.backward,
                 ours_row ? std::to_string(r.degenerate).c_str() : "-");
   }
   std::fflush(stdout);
@@ -338,17 +344,20 @@ std::string arg_or_env(int argc, char** argv, int index, const char* env, const 
 
 int main(int argc, char** argv) {
   const int sweeps = std::max(3, std::atoi(arg_or_env(argc, argv, 1, "EDGEPOSE_BENCH_SWEEPS", "120").c_str()));
-  std::stringstream presets(arg_or_env(argc, argv, 2, "EDGEPOSE_BENCH_PRESETS", "features,mixed"));
+  std::stringstream presets(arg_or_env(argc, argv, 2, "EDGEPOSE_BENCH_PRESETS", "features,mixed:260"));
   std::printf("tunnel odometry vs PCL 1.13, one thread. PCL inputs: range crop %.1f-%.1f m, pcl::VoxelGrid source %.2f m,\n"
               "target (previous sweep) %.2f m, max correspondence %.1f m, %d iterations max, constant-velocity guess;\n"
               "point-to-plane normals k=%d on the target; NDT 1.0 m cells, step 0.1. Timed per sweep: conversion,\n"
               "crop, downsampling, normals / covariances, trees and registration (ours: update()); wall time,\n"
               "and the thread's CPU time (less sensitive to a shared machine's load).\n",
               kMinRange, kMaxRange, kSourceLeaf, kTargetLeaf, kMaxCorrespondence, kMaxIterations, kNormalK);
-  for (std::string name; std::getline(presets, name, ',');) {
-    if (name.empty()) continue;
+  for (std::string item; std::getline(presets, item, ',');) {
+    if (item.empty()) continue;
+    const std::size_t colon = item.find(':');
+    const std::string name = item.substr(0, colon);
+    const int count = colon == std::string::npos ? sweeps : std::max(3, std::atoi(item.c_str() + colon + 1));
     std::fprintf(stderr, "simulating %s...\n", name.c_str());
-    benchmark(simulate(name, sweeps));
+    benchmark(simulate(name, count));
   }
   return 0;
 }
