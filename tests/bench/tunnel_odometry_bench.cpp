@@ -7,7 +7,7 @@
 // Usage: bench_tunnel_odometry [SWEEPS [PRESETS]]   (or env EDGEPOSE_BENCH_SWEEPS / _PRESETS)
 //   SWEEPS   sweeps per sequence (default 120; 30 for a quick run)
 //   PRESETS  comma list of features, mixed, each optionally NAME:SWEEPS (default "features,mixed:260")
-// "mixed" starts 10 m before its 40 m smooth featureless stretch; 260 sweeps (52 m) cross it.
+// "mixed" starts 10 m before its 40 m smooth featureless stretch; 260 sweeps (54 m) cross it.
 #include <pcl/common/io.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/voxel_grid.h>
