@@ -46,6 +46,19 @@ TEST(TrajectoryMetrics, AScaleErrorShowsInRelativeTranslation) {
   EXPECT_NEAR(e->final_drift_m, 0.1, 1e-9);
 }
 
+TEST(TrajectoryMetrics, CountsStepsAgainstTheDirectionOfTravel) {
+  const Trajectory gt = straight_line(11, 0.1);
+  Trajectory est = straight_line(11, 0.1);
+  auto e = evaluate_trajectory(est, gt);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->backward_steps, 0U);
+  est[5].translation().x() = 0.35;  // step 4 -> 5 goes 5 cm back (and 5 -> 6 25 cm forward)
+  est[8].translation().x() = 0.695; // 0.5 cm back: within the 1 cm tolerance
+  e = evaluate_trajectory(est, gt);
+  ASSERT_TRUE(e);
+  EXPECT_EQ(e->backward_steps, 1U);
+}
+
 TEST(TrajectoryMetrics, ReadsKittiFilesAndNamesBadLines) {
   const std::string dir = test::scratch_dir("traj");
   test::write_bytes(dir + "/ok.txt", "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 1 0 1 0 0 0 0 1 0\n");

@@ -87,6 +87,12 @@ core::Result<TrajectoryErrors> evaluate_trajectory(const Trajectory& est, const 
   e.ate_rmse_m = std::sqrt(sq / static_cast<double>(est.size()));
   e.ate_rmse_aligned_m = std::sqrt(sq_aligned / static_cast<double>(est.size()));
   e.final_drift_m = (est.back().translation() - gt.back().translation()).norm();
+  constexpr double kStepM = 0.01;
+  for (std::size_t i = 1; i < gt.size(); ++i) {
+    const Eigen::Vector3d truth = gt[i].translation() - gt[i - 1].translation();
+    if (truth.norm() <= kStepM) continue;
+    if ((est[i].translation() - est[i - 1].translation()).dot(truth.normalized()) < -kStepM) ++e.backward_steps;
+  }
 
   // KITTI devkit relative errors: from every 10th frame, the segment that first reaches each length.
   if (e.path_length_m >= 800) {

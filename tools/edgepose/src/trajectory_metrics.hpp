@@ -24,6 +24,9 @@ struct TrajectoryErrors {
   double rpe_translation_pct = 0;   ///< KITTI devkit: mean over segments of translation error / length
   double rpe_rotation_deg_per_m = 0;
   double final_drift_m = 0;         ///< |t_est(end) - t_gt(end)|
+  /// Steps where the estimate moved against the true direction of travel (the true step over
+  /// 1 cm, the estimate's component along it below -1 cm): an odometry that "jumps backwards".
+  std::size_t backward_steps = 0;
   std::vector<double> segment_lengths_m;  ///< those the relative errors averaged over
 };
 
