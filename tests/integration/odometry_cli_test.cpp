@@ -51,6 +51,50 @@ TEST(OdometryCli, FeaturesTunnelStaysWithinTheAccuracyTarget) {
   EXPECT_LT(ate_pct, max_ate_pct);
 }
 
+double json_number(const std::string& json, const std::string& key) {
+  const std::size_t at = json.find("\"" + key + "\": ");
+  EXPECT_NE(at, std::string::npos) << key << " in " << json;
+  return at == std::string::npos ? -1.0 : std::stod(json.substr(at + key.size() + 4));
+}
+
+// The smooth featureless box constrains nothing along its axis: with a flight controller's
+// motion estimate (tunnel-sim's prior.txt: 5 % long, noisy) every sweep after the first is
+// flagged degenerate, the along-axis motion is the prior's (so the error is the prior's, not
+// a slide), and the estimate never steps backwards.
+TEST(OdometryCli, FeaturelessBoxIsFlaggedAndHoldsTheExternalPrior) {
+  const bool emulated = !std::string(EDGEPOSE_CLI_EMULATOR).empty();
+  const std::string sweeps = emulated ? "15" : "60";
+  const std::string dir = scratch_dir("odometry-featureless");
+  ASSERT_EQ(run_cli({"tunnel-sim", "--preset", "featureless", "--sweeps", sweeps, "--out", dir + "/seq"}, 120000).exit_code, 0);
+  const CliResult odo = run_cli({"odometry", "--input", dir + "/seq", "--prior", dir + "/seq/prior.txt", "--output",
+                                 dir + "/est.txt", "--json"}, 300000);
+  ASSERT_EQ(odo.exit_code, 0) << odo.err;
+  const CliResult est = run_cli({"eval-traj", "--estimate", dir + "/est.txt", "--ground-truth", dir + "/seq/poses.txt", "--json"});
+  const CliResult prior = run_cli({"eval-traj", "--estimate", dir + "/seq/prior.txt", "--ground-truth", dir + "/seq/poses.txt", "--json"});
+  ASSERT_EQ(est.exit_code, 0) << est.err;
+  ASSERT_EQ(prior.exit_code, 0) << prior.err;
+  std::printf("featureless box, %s sweeps: %s\n  estimate %s\n  prior %s\n", sweeps.c_str(), odo.out.c_str(), est.out.c_str(),
+              prior.out.c_str());
+  const double frames = json_number(odo.out, "frames");
+  EXPECT_GE(json_number(odo.out, "degenerate_frames"), 0.8 * (frames - 1));
+  EXPECT_EQ(json_number(est.out, "backward_steps"), 0.0);
+  EXPECT_LT(json_number(est.out, "ate_aligned_pct"), 1.25 * json_number(prior.out, "ate_aligned_pct"));
+}
+
+// A prior file must cover every sweep.
+TEST(OdometryCli, APriorShorterThanTheInputIsAClearError) {
+  const std::string dir = scratch_dir("odometry-short-prior");
+  ASSERT_EQ(run_cli({"tunnel-sim", "--preset", "features", "--sweeps", "3", "--out", dir + "/seq"}, 60000).exit_code, 0);
+  write_bytes(dir + "/prior.txt", "1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 0.2 0 1 0 0 0 0 1 0\n");
+  const CliResult odo = run_cli({"odometry", "--input", dir + "/seq", "--prior", dir + "/prior.txt", "--output", dir + "/est.txt"});
+  EXPECT_EQ(odo.exit_code, 2);
+  EXPECT_NE(odo.err.find("--prior: 2 poses, but the input has more sweeps"), std::string::npos) << odo.err;
+  write_bytes(dir + "/bad.txt", "1 0 0\n");
+  const CliResult bad = run_cli({"odometry", "--input", dir + "/seq", "--prior", dir + "/bad.txt", "--output", dir + "/est.txt"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("bad.txt"), std::string::npos) << bad.err;
+}
+
 TEST(OdometryCli, RealVelodyneAndOusterCaptures) {
   const std::string dir = scratch_dir("odometry-pcap");
   const CliResult vlp = run_cli({"odometry", "--input", shared_data("lidar_pcap/velodyne_vlp16.pcap"), "--output",

@@ -154,9 +154,11 @@ std::size_t LidarOdometry::add_to_map(const Eigen::Isometry3d& pose) noexcept {
   return dropped;
 }
 
-IcpResult LidarOdometry::register_sweep(const Eigen::Isometry3d& initial, double threshold_m) const noexcept {
+IcpResult LidarOdometry::register_sweep(const Eigen::Isometry3d& initial, double threshold_m, bool external_prior) const noexcept {
   const double kernel_m = config_.kernel_scale_m > 0 ? config_.kernel_scale_m : threshold_m / 3.0;
-  return align(ws_.icp_points, map_, initial, threshold_m, kernel_m, config_.icp, ws_.icp_normals);
+  IcpConfig icp = config_.icp;
+  if (external_prior && icp.degeneracy_threshold > 0) icp.degeneracy_threshold = config_.prior_degeneracy_threshold;
+  return align(ws_.icp_points, map_, initial, threshold_m, kernel_m, icp, ws_.icp_normals);
 }
 
 LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const std::optional<Prior>& prior) noexcept {
@@ -193,7 +195,7 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
 
   const Eigen::Isometry3d predicted = pose_ * predicted_delta;
   result.threshold_m = threshold_.threshold_m();
-  IcpResult icp = register_sweep(predicted, result.threshold_m);
+  IcpResult icp = register_sweep(predicted, result.threshold_m, prior.has_value());
   if (config_.deskew && icp.T_map_source.matrix().allFinite()) {
     // Deskew again with the motion just measured when it differs from the predicted one
     // (and on the second sweep, whose prediction knew nothing), then refine.
@@ -210,7 +212,7 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
       } else {
         redeskew(measured_twist);
       }
-      icp = register_sweep(icp.T_map_source, result.threshold_m);
+      icp = register_sweep(icp.T_map_source, result.threshold_m, prior.has_value());
     }
   }
   second_ = false;

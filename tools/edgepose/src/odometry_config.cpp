@@ -35,6 +35,7 @@ void parse(const YAML::Node& root, est::LidarOdometry::Config& c) {
   c.icp.max_iterations = static_cast<int>(f.count("max_iterations", 1, 1000, static_cast<std::size_t>(c.icp.max_iterations)));
   c.icp.convergence_step = f.number("convergence_step", 1e-9, 1, c.icp.convergence_step);
   c.icp.degeneracy_threshold = f.number("degeneracy_threshold", 0, 10, c.icp.degeneracy_threshold);
+  c.prior_degeneracy_threshold = f.number("prior_degeneracy_threshold", 0, 10, c.prior_degeneracy_threshold);
   c.icp.damping = f.number("damping", 0, 1e6, c.icp.damping);
   c.min_range_m = f.number("min_range_m", 0, 1000, c.min_range_m);
   c.max_range_m = f.number("max_range_m", 0.1, 10000, c.max_range_m);

@@ -41,6 +41,11 @@ class LidarOdometry {
     int max_points_per_voxel = 25;
     double normal_radius_m = 0.0;  ///< NDT cells' fit radius (0: voxel_m)
     ScanNormals::Config normals;   ///< each map point's normal, from its own sweep
+    /// With an external Prior, directions whose constraint scores below this keep the prior
+    /// (icp.degeneracy_threshold applies without one: a constant-velocity guess is worth less
+    /// than a weak registration). Featureless box: 0.002-0.012 along the axis, mixed roadway's
+    /// smooth stretch 0.01-0.03 (docs/lidar-odometry.md).
+    double prior_degeneracy_threshold = 0.005;
     double kernel_scale_m = 0.0;   ///< robust kernel width; 0: a third of the correspondence threshold (KISS-ICP)
     double map_sample_m = 0.1;     ///< a sweep is thinned to one point per cell of this size for the map
     double scan_sample_m = 0.3;    ///< and to this for registration (KISS-ICP samples twice too)
@@ -125,7 +130,7 @@ class LidarOdometry {
   void redeskew(const Vector6d& twist_per_s) noexcept;
   void gather_icp_points() noexcept;
   std::size_t add_to_map(const Eigen::Isometry3d& pose) noexcept;
-  IcpResult register_sweep(const Eigen::Isometry3d& initial, double threshold_m) const noexcept;
+  IcpResult register_sweep(const Eigen::Isometry3d& initial, double threshold_m, bool external_prior) const noexcept;
 
   Config config_;
   Capacity capacity_;
