@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "edgepose/est/lidar_odometry/deskew.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "edgepose/est/registration/se3.hpp"
@@ -8,17 +10,29 @@
 namespace edgepose::est {
 
 void deskew(std::span<Eigen::Vector3d> points, std::span<const float> times_s, const Vector6d& twist_per_s) noexcept {
-  if (twist_per_s.isZero(0)) return;
+  if (twist_per_s.isZero(0) || points.empty()) return;
+  constexpr int kIntervals = 64;
+  double t_min = times_s[0];
+  double t_max = times_s[0];
   for (std::size_t i = 0; i < points.size(); ++i) {
-    points[i] = se3_exp(static_cast<double>(times_s[i]) * twist_per_s) * points[i];
+    t_min = std::min(t_min, static_cast<double>(times_s[i]));
+    t_max = std::max(t_max, static_cast<double>(times_s[i]));
+  }
+  const double step = std::max(t_max - t_min, 1e-9) / kIntervals;
+  std::array<Eigen::Isometry3d, kIntervals + 1> knots;
+  for (int k = 0; k <= kIntervals; ++k) knots[static_cast<std::size_t>(k)] = se3_exp((t_min + k * step) * twist_per_s);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double u = (static_cast<double>(times_s[i]) - t_min) / step;
+    const int k = std::clamp(static_cast<int>(u), 0, kIntervals - 1);
+    const double f = u - k;
+    const Eigen::Vector3d p = points[i];
+    points[i] = (1 - f) * (knots[static_cast<std::size_t>(k)] * p) + f * (knots[static_cast<std::size_t>(k) + 1] * p);
   }
 }
 
-void times_from_azimuth(std::span<const Eigen::Vector3d> points, double period_s, SpinDirection spin,
+void times_from_azimuth(std::span<const Eigen::Vector3d> points, double start, double period_s, SpinDirection spin,
                         std::span<float> times_s) noexcept {
-  if (points.empty()) return;
   constexpr double kTwoPi = 6.283185307179586;
-  const double start = std::atan2(points[0].y(), points[0].x());
   const double sign = spin == SpinDirection::clockwise ? -1.0 : 1.0;
   for (std::size_t i = 0; i < points.size(); ++i) {
     double turned = sign * (std::atan2(points[i].y(), points[i].x()) - start);

@@ -73,9 +73,8 @@ std::size_t LidarOdometry::crop(const core::PointsView& sweep) noexcept {
     ws_.raw_points.push_back(p);
     ws_.raw_times.push_back(pt.t_rel_s);
   }
-  if (!sweep.has(core::kFieldTime)) {
-    times_from_azimuth(ws_.raw_points, config_.sweep_period_s, config_.spin, ws_.raw_times);
-  }
+  // Without point times they come from the azimuth, for the map sample only (prepare()).
+  ws_.times_from_azimuth = !sweep.has(core::kFieldTime);
   return dropped;
 }
 
@@ -90,6 +89,10 @@ std::size_t LidarOdometry::prepare(std::span<const Eigen::Vector3d> points, std:
   for (const std::int32_t i : ws_.sample_index) {
     ws_.sample_raw.push_back(points[static_cast<std::size_t>(i)]);
     ws_.sample_times.push_back(times_s[static_cast<std::size_t>(i)]);
+  }
+  if (ws_.times_from_azimuth && !points.empty()) {
+    times_from_azimuth(ws_.sample_raw, std::atan2(points[0].y(), points[0].x()), config_.sweep_period_s, config_.spin,
+                       ws_.sample_times);
   }
   if (config_.outlier_radius_m > 0) {
     grid_.keep_connected(ws_.sample_raw, config_.outlier_radius_m, config_.outlier_min_neighbours, ws_.sample_index);

@@ -12,6 +12,8 @@ namespace {
 // directions (the same tests VoxelMap applies to its voxels' planes).
 constexpr double kPlanarRatio = 0.1;
 constexpr double kMinSpreadRatio = 0.05;
+// Cells are half the largest radius wide: two cells each way cover any neighbourhood.
+constexpr int kMaxReach = 2;
 }  // namespace
 
 bool plane_normal(const Eigen::Matrix3d& cov, Eigen::Vector3d& normal) noexcept {
@@ -73,16 +75,32 @@ Eigen::Vector3f ScanNormals::normal_at(std::size_t i) const noexcept {
   const Eigen::Vector3d& p = points_[i];
   const double radius = std::clamp(config_.radius_per_range * p.norm(), config_.min_radius_m, config_.max_radius_m);
   const double radius_sq = radius * radius;
-  const int reach = static_cast<int>(std::ceil(radius * inv - 1e-9));
+  const int reach = std::min(static_cast<int>(std::ceil(radius * inv - 1e-9)), kMaxReach);
   const VoxelKey home = cell_key_[static_cast<std::size_t>(cell_of_point_[i])];
+  // Per axis, the cell offsets whose slab comes within the radius (gap^2 to it), so the cells
+  // a sphere cannot touch cost no hash lookup.
+  const Eigen::Vector3d local = p * inv - home.cast<double>();  // inside the home cell, [0, 1)^3
+  double gap[3][2 * kMaxReach + 1];
+  int offsets[3][2 * kMaxReach + 1];
+  int n_offsets[3];
+  for (int a = 0; a < 3; ++a) {
+    n_offsets[a] = 0;
+    for (int d = -reach; d <= reach; ++d) {
+      const double g = d < 0 ? (local(a) - d - 1) * cell_m_ : d > 0 ? (d - local(a)) * cell_m_ : 0.0;
+      if (g * g > radius_sq) continue;
+      gap[a][n_offsets[a]] = g * g;
+      offsets[a][n_offsets[a]++] = d;
+    }
+  }
   // Moments about p itself: the fitted plane passes near the point it is used for.
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
   int count = 0;
-  for (int dx = -reach; dx <= reach; ++dx) {
-    for (int dy = -reach; dy <= reach; ++dy) {
-      for (int dz = -reach; dz <= reach; ++dz) {
-        const std::int32_t c = index_.find(home + VoxelKey(dx, dy, dz));
+  for (int x = 0; x < n_offsets[0]; ++x) {
+    for (int y = 0; y < n_offsets[1]; ++y) {
+      for (int z = 0; z < n_offsets[2]; ++z) {
+        if (gap[0][x] + gap[1][y] + gap[2][z] > radius_sq) continue;
+        const std::int32_t c = index_.find(home + VoxelKey(offsets[0][x], offsets[1][y], offsets[2][z]));
         if (c == VoxelHashIndex::kNone) continue;
         const auto cu = static_cast<std::size_t>(c);
         for (std::int32_t k = cell_start_[cu]; k < cell_start_[cu + 1]; ++k) {

@@ -139,17 +139,29 @@ bool VoxelMap::nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbou
   // The home voxel first: its nearest point usually bounds the search so tightly that no
   // neighbour's box can beat it, which saves most of the 26 neighbour lookups.
   if (const std::int32_t home = index_.find(center); home != VoxelHashIndex::kNone) scan(home);
+  // Per axis, the neighbour offsets whose slab is nearer than the best so far: usually none,
+  // so most queries end here. gap[a][d + 1] is the squared distance to the slab at offset d.
   const Eigen::Vector3d local = q * inv_voxel_ - center.cast<double>();  // position inside its voxel, [0, 1)^3
   const double voxel_sq = config_.voxel_m * config_.voxel_m;
-  for (int dx = -1; dx <= 1; ++dx) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dz = -1; dz <= 1; ++dz) {
+  double gap[3][3];
+  int offsets[3][3];
+  int count[3];
+  for (int a = 0; a < 3; ++a) {
+    gap[a][0] = local(a) * local(a) * voxel_sq;
+    gap[a][1] = 0;
+    gap[a][2] = (1 - local(a)) * (1 - local(a)) * voxel_sq;
+    count[a] = 0;
+    for (int d = -1; d <= 1; ++d) {
+      if (gap[a][d + 1] < best) offsets[a][count[a]++] = d;
+    }
+  }
+  for (int i = 0; i < count[0]; ++i) {
+    for (int j = 0; j < count[1]; ++j) {
+      for (int k = 0; k < count[2]; ++k) {
+        const int dx = offsets[0][i], dy = offsets[1][j], dz = offsets[2][k];
         if (dx == 0 && dy == 0 && dz == 0) continue;
         // Distance from q to the neighbour voxel's box: skip it if that already loses.
-        const Eigen::Vector3d gap(dx < 0 ? local.x() : (dx > 0 ? 1 - local.x() : 0),
-                                  dy < 0 ? local.y() : (dy > 0 ? 1 - local.y() : 0),
-                                  dz < 0 ? local.z() : (dz > 0 ? 1 - local.z() : 0));
-        if (gap.squaredNorm() * voxel_sq >= best) continue;
+        if (gap[0][dx + 1] + gap[1][dy + 1] + gap[2][dz + 1] >= best) continue;
         if (const std::int32_t slot = index_.find(center + VoxelKey(dx, dy, dz)); slot != VoxelHashIndex::kNone) scan(slot);
       }
     }

@@ -107,7 +107,8 @@ class LidarOdometry {
   /// Scratch that lives as long as the estimator; the hot path only clear()s it.
   struct Workspace {
     std::vector<Eigen::Vector3d> raw_points;   // cropped, as measured
-    std::vector<float> raw_times;
+    std::vector<float> raw_times;              // as the sweep gives them; unset without a time field
+    bool times_from_azimuth = false;           // the sweep had none: prepare() derives them
     std::vector<Eigen::Vector3d> first_points; // the first sweep, kept until a velocity is known
     std::vector<float> first_times;
     std::vector<std::int32_t> sample_index;    // the map sample as indices into the cropped sweep
