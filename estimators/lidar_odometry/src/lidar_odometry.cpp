@@ -15,8 +15,8 @@ constexpr std::size_t kMinCorrespondences = 50;
 constexpr double kMaxRotationJumpRad = 0.2;
 // A measured motion that moves the sweep's end by more than this from the predicted one is
 // deskewed again (1 cm, 0.05 deg per sweep).
-constexpr double kRedeskewM = 0.01;
-constexpr double kRedeskewRad = 0.05 * 3.14159265358979323846 / 180.0;
+constexpr double kRedeskewM = 0.02;
+constexpr double kRedeskewRad = 0.1 * 3.14159265358979323846 / 180.0;
 
 void reserve_all(std::vector<Eigen::Vector3d>& v, std::size_t n) { v.reserve(n); }
 }  // namespace
