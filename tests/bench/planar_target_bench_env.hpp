@@ -37,6 +37,12 @@ inline void apply_env(edgepose::est::planar_target::PlanarTargetLocator::Config&
     else if (k == "fine") c.fine_upsample = v != 0.0;
     else if (k == "max_sigma_r") c.max_rotation_sigma_deg = v;
     else if (k == "fine_max") c.fine_max_px = static_cast<int>(v);
+    else if (k == "dense") c.dense.enabled = v != 0.0;
+    else if (k == "dense_iter") c.dense.iterations = static_cast<int>(v);
+    else if (k == "dense_coarse") c.dense.coarse_iterations = static_cast<int>(v);
+    else if (k == "dense_points") c.dense.max_points = static_cast<int>(v);
+    else if (k == "dense_grid") c.dense_grid = static_cast<int>(v);
+    else if (k == "dense_huber") c.dense.huber_k = v;
     else if (k == "fine_min_inliers") c.fine_min_inliers = static_cast<int>(v);
     at = end + 1;
   }

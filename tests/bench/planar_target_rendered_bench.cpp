@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -185,10 +186,13 @@ struct PlainOpenCv {
 struct Tally {
   int n = 0, correct = 0, precise = 0, wrong = 0, flagged = 0;
   std::vector<double> t_pct, r_deg, ms;
+  std::array<int, 5> correct_at{}, precise_at{};  ///< by nominal range 0.5, 1, 2, 3, 4 m
   void add(const Truth& truth, const Outcome& o) {
     ++n;
     if (!o.found) return;
     const double range = truth.T.topRightCorner<3, 1>().norm();
+    const double z = truth.T(2, 3);
+    const std::size_t at = z < 0.75 ? 0 : z < 1.5 ? 1 : z < 2.5 ? 2 : z < 3.5 ? 3 : 4;
     const double t = 100.0 * (o.T.topRightCorner<3, 1>() - truth.T.topRightCorner<3, 1>()).norm() / range;
     const double r = Eigen::AngleAxisd(Eigen::Matrix3d(o.T.topLeftCorner<3, 3>().transpose() * truth.T.topLeftCorner<3, 3>()))
                          .angle() * 180.0 / M_PI;
@@ -203,10 +207,14 @@ struct Tally {
       return;
     }
     ++correct;
+    ++correct_at[at];
     if (std::getenv("EDGEPOSE_BENCH_VERBOSE") && o.inliers > 0) {
       std::printf("  right: range %.1f m, R err %.1f deg, ambiguity %.2f, sigma_R %.2f deg\n", range, r, o.ambiguity, o.sigma_r_deg);
     }
-    if (t <= 1.0 && r <= 1.0) ++precise;
+    if (t <= 1.0 && r <= 1.0) {
+      ++precise;
+      ++precise_at[at];
+    }
     t_pct.push_back(t);
     r_deg.push_back(r);
   }
@@ -295,6 +303,13 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
       const Tally& t = tallies[m];
       std::printf("%-18s %-28s %7.0f%% %7.0f%% %6d %6d %9.2f %9.2f %7.1f\n", name(cond), methods[m].label, 100.0 * t.correct / t.n,
                   100.0 * t.precise / t.n, t.wrong, t.flagged, Tally::median(t.t_pct), Tally::median(t.r_deg), Tally::median(t.ms));
+    }
+    // Per range (8 views each at 0.5, 1, 2, 3, 4 m): correct / precise.
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      const Tally& t = tallies[m];
+      std::printf("%-18s %-28s by range 0.5/1/2/3/4 m: correct %d/%d/%d/%d/%d, precise %d/%d/%d/%d/%d\n", name(cond),
+                  methods[m].label, t.correct_at[0], t.correct_at[1], t.correct_at[2], t.correct_at[3], t.correct_at[4],
+                  t.precise_at[0], t.precise_at[1], t.precise_at[2], t.precise_at[3], t.precise_at[4]);
     }
     EXPECT_EQ(tallies[0].n, static_cast<int>(poses.size()));
   }

@@ -13,7 +13,7 @@ if(NOT OpenCV_FOUND)
   return()
 endif()
 edgepose_estimator(planar_target .
-  SOURCES fast_hessian.cpp binary_matcher.cpp deblur.cpp wiener_deblur.cpp camera_intrinsics.cpp planar_pose.cpp planar_target.cpp
+  SOURCES fast_hessian.cpp binary_matcher.cpp deblur.cpp wiener_deblur.cpp camera_intrinsics.cpp lens_distortion.cpp dense_homography.cpp planar_pose.cpp planar_target.cpp
   DEPS ${OpenCV_LIBS})
 if(OpenCV_INCLUDE_DIRS)
   target_include_directories(edgepose_est_planar_target SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

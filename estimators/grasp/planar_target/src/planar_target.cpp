@@ -30,7 +30,8 @@ PlanarTargetLocator::PlanarTargetLocator(const Config& config, const Capacity& c
         fh.max_keypoints = std::min(fh.max_keypoints, capacity.max_keypoints);
         return fh;
       }(), capacity.max_width, capacity.max_height),
-      matcher_(static_cast<std::size_t>(capacity.max_keypoints)) {
+      matcher_(static_cast<std::size_t>(capacity.max_keypoints)),
+      dense_(config.dense, capacity.max_width, capacity.max_height) {
   // rBRIEF (Rublee et al. 2011): OpenCV's ORB describes our keypoints at their `octave` level
   // with their `angle`; for Detector::orb it also detects.
   const int features = config_.detector == Detector::orb ? std::min(config_.orb_features, capacity.max_keypoints)
@@ -64,6 +65,9 @@ PlanarTargetLocator::PlanarTargetLocator(const Config& config, const Capacity& c
   mask_.reserve(n);
   object_m_.reserve(n);
   image_px_.reserve(n);
+  const auto grid = static_cast<std::size_t>(std::max(2, config_.dense_grid));
+  grid_m_.reserve(grid * grid);
+  grid_px_.reserve(grid * grid);
   template_points_.reserve(n);
   template_tilted_.reserve(n);
 }
@@ -339,6 +343,14 @@ core::Status PlanarTargetLocator::configure_template(const cv::Mat& template_ima
                                        template_points_.size(), config_.min_template_keypoints));
   }
   template_size_ = template_image.size();
+  if (config_.dense.enabled) {
+    // The photometric template: channel 0 as the image side sees it (grey, or the colour
+    // model's intensity E). A template over the capacity goes without (prepare refuses it).
+    if (prepare(template_image, false)) {
+      const core::Status dense = dense_.configure(channels_[0].clone());
+      if (!dense) return dense;
+    }
+  }
   have_template_ = true;
   if (have_target_) {
     have_target_ = false;  // object points depend on the template: the caller sets the target again
@@ -357,6 +369,9 @@ core::Status PlanarTargetLocator::configure_target(double width_m, double height
     return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "camera has no image size"));
   }
   camera_ = camera;
+  pinhole_ = camera;
+  pinhole_.distortion = cv::Mat::zeros(1, 5, CV_64F);
+  lens_ = LensDistortion(camera.K, camera.distortion);
   // Template pixel (u, v) -> target (x, y, 0): origin at the template centre, x right, y down.
   metres_per_px_x_ = static_cast<float>(width_m / template_size_.width);
   metres_per_px_y_ = static_cast<float>(height_m / template_size_.height);
@@ -498,17 +513,7 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homog
   HomographyEstimate est;
   // Tracking: detect only in a window around the predicted target, match near the prediction.
   if (config_.tracking && have_track_) {
-    float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
-    const float w = static_cast<float>(template_size_.width);
-    const float h = static_cast<float>(template_size_.height);
-    for (cv::Point2f c : {cv::Point2f(0, 0), cv::Point2f(w, 0), cv::Point2f(w, h), cv::Point2f(0, h)}) {
-      const cv::Point2f p = apply(last_H_, c);
-      x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y);
-    }
-    const float m = config_.track_margin_px;
-    const cv::Rect window = cv::Rect(cv::Point(static_cast<int>(x0 - m), static_cast<int>(y0 - m)),
-                                     cv::Point(static_cast<int>(x1 + m), static_cast<int>(y1 + m))) &
-                            cv::Rect(0, 0, image.cols, image.rows);
+    const cv::Rect window = window_of(last_H_, config_.track_margin_px, image.size());
     if (window.width >= 64 && window.height >= 64) {
       tracking_now_ = true;
       struct Done {
@@ -516,6 +521,7 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homog
         ~Done() { flag = false; }
       } done{tracking_now_};
       EDGEPOSE_TRY(detect_describe(window, image_points_, image_storage_, image_descriptors_, image_ranges_));
+      undistort_keypoints();
       est.blur_sigma_px = blur_sigma_px_;
       est.motion_blur_px = kernel_.length_px;
       est.motion_angle_deg = kernel_.angle_deg;
@@ -536,6 +542,7 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homog
   have_track_ = false;
   EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, image.cols, image.rows), image_points_, image_storage_,
                                image_descriptors_, image_ranges_));
+  undistort_keypoints();
   est.blur_sigma_px = blur_sigma_px_;
   est.motion_blur_px = kernel_.length_px;
   est.motion_angle_deg = kernel_.angle_deg;
@@ -566,6 +573,7 @@ core::Result<PlanarTargetLocator::HomographyEstimate> PlanarTargetLocator::homog
       // The fine pass overwrote the inliers: redo the coarse fit (rare: the fine one was weaker).
       EDGEPOSE_TRY(detect_describe(cv::Rect(0, 0, image.cols, image.rows), image_points_, image_storage_,
                                    image_descriptors_, image_ranges_));
+      undistort_keypoints();
       match_channels(false, 0.0f);
       est = coarse;
       if (!fit_and_refine(est) || !plausible(est)) {
@@ -604,21 +612,45 @@ bool PlanarTargetLocator::small_quad(const HomographyEstimate& est, cv::Size ima
          x0 < static_cast<float>(image.width) && y0 < static_cast<float>(image.height);
 }
 
+// Image keypoints from distorted to undistorted pixels, so that the homography (a pinhole
+// model) is fitted where it holds; windows on the image go back through lens_.distort.
+void PlanarTargetLocator::undistort_keypoints() noexcept {
+  if (lens_.identity()) return;
+  for (cv::KeyPoint& kp : image_points_) {
+    const cv::Point2d u = lens_.undistort(cv::Point2d(kp.pt.x, kp.pt.y));
+    kp.pt = cv::Point2f(static_cast<float>(u.x), static_cast<float>(u.y));
+  }
+}
+
+// Bounding box in the (distorted) image of the template quad under H (undistorted px), + margin.
+cv::Rect PlanarTargetLocator::window_of(const cv::Matx33d& H, float margin, cv::Size image) const noexcept {
+  float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
+  const float w = static_cast<float>(template_size_.width);
+  const float h = static_cast<float>(template_size_.height);
+  // The quad's edges bend under distortion: sample each edge, not only the corners.
+  const std::array<cv::Point2f, 4> c = {cv::Point2f(0, 0), cv::Point2f(w, 0), cv::Point2f(w, h), cv::Point2f(0, h)};
+  for (std::size_t e = 0; e < 4; ++e) {
+    for (int k = 0; k < 4; ++k) {
+      const cv::Point2f t = c[e] + (c[(e + 1) % 4] - c[e]) * (0.25f * static_cast<float>(k));
+      const cv::Point2f u = apply(H, t);
+      if (!std::isfinite(u.x) || !std::isfinite(u.y)) continue;
+      const cv::Point2d p = lens_.distort(cv::Point2d(u.x, u.y));
+      x0 = std::min(x0, static_cast<float>(p.x)); y0 = std::min(y0, static_cast<float>(p.y));
+      x1 = std::max(x1, static_cast<float>(p.x)); y1 = std::max(y1, static_cast<float>(p.y));
+    }
+  }
+  if (x1 < x0) return {};
+  x0 = std::max(x0 - margin, -1.0f); y0 = std::max(y0 - margin, -1.0f);
+  x1 = std::min(x1 + margin, static_cast<float>(image.width) + 1.0f); y1 = std::min(y1 + margin, static_cast<float>(image.height) + 1.0f);
+  return cv::Rect(cv::Point(static_cast<int>(x0), static_cast<int>(y0)), cv::Point(static_cast<int>(x1), static_cast<int>(y1))) &
+         cv::Rect(0, 0, image.width, image.height);
+}
+
 // The window around the coarse quad (+ fine_margin_px), upsampled 2x into the fine planes,
 // detected and described there; keypoints mapped back to image pixels; guided matching within
 // track_radius_px of the coarse prediction; fit and refine as usual.
 bool PlanarTargetLocator::fine_pass(const cv::Matx33d& H, cv::Size image, HomographyEstimate& est) noexcept {
-  HomographyEstimate probe;
-  probe.H_image_template = H;
-  quad_of(probe);
-  float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
-  for (const cv::Point2f& p : probe.corners_px) {
-    x0 = std::min(x0, p.x); y0 = std::min(y0, p.y); x1 = std::max(x1, p.x); y1 = std::max(y1, p.y);
-  }
-  const float m = static_cast<float>(config_.fine_margin_px);
-  const cv::Rect window = cv::Rect(cv::Point(static_cast<int>(x0 - m), static_cast<int>(y0 - m)),
-                                   cv::Point(static_cast<int>(x1 + m), static_cast<int>(y1 + m))) &
-                          cv::Rect(0, 0, image.width, image.height);
+  const cv::Rect window = window_of(H, static_cast<float>(config_.fine_margin_px), image);
   const cv::Size up(2 * window.width, 2 * window.height);
   if (window.width < 16 || window.height < 16 || up.width > fine_buf_[0].cols || up.height > fine_buf_[0].rows) return false;
   // Upsample each channel into the fine planes and detect there: channels_ point at them for
@@ -643,6 +675,7 @@ bool PlanarTargetLocator::fine_pass(const cv::Matx33d& H, cv::Size image, Homogr
     kp.pt = kp.pt * 0.5f + offset - cv::Point2f(0.25f, 0.25f);  // INTER_LINEAR 2x: pixel centres
     kp.size *= 0.5f;
   }
+  undistort_keypoints();
   predict(H);
   match_channels(true, config_.track_radius_px);
   est.keypoints = static_cast<int>(image_points_.size());
@@ -676,7 +709,8 @@ core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate_impl(const
     object_m_.emplace_back((src_[i].x - centre.x) * metres_per_px_x_, (src_[i].y - centre.y) * metres_per_px_y_, 0.0f);
     image_px_.push_back(dst_[i]);
   }
-  auto pose = solve_planar_pose(object_m_, image_px_, camera_);
+  const CameraIntrinsics& pnp_camera = lens_.identity() ? camera_ : pinhole_;
+  auto pose = solve_planar_pose(object_m_, image_px_, pnp_camera);
   if (!pose || pose->reproj_px > config_.max_reproj_px) {
     have_track_ = false;
     // A tracked window can give a homography whose pose fails (the target moved away from the
@@ -698,6 +732,33 @@ core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate_impl(const
     // The planar ambiguity is unresolved: the position holds, the tilt may be mirrored.
     out.status = core::PoseStatus::degenerate;
     out.degenerate_axes = (1u << 3) | (1u << 4);
+  }
+  if (config_.dense.enabled && dense_.configured()) {
+    // Photometric refinement, then the pose from a grid of template points mapped by it: every
+    // pixel of the target weighs in, not only the keypoints' (noisy) positions.
+    const DenseHomography::Outcome dense = dense_.refine(channels_[0], est->H_image_template, lens_);
+    out.dense_level = dense.level;
+    out.dense_error_before = dense.error_before;
+    out.dense_error_after = dense.error_after;
+    if (dense.accepted) {
+      grid_m_.clear();
+      grid_px_.clear();
+      const int g = std::max(2, config_.dense_grid);
+      for (int j = 0; j < g; ++j) {
+        for (int i = 0; i < g; ++i) {
+          const cv::Point2f t((static_cast<float>(i) + 0.5f) * static_cast<float>(template_size_.width) / static_cast<float>(g),
+                              (static_cast<float>(j) + 0.5f) * static_cast<float>(template_size_.height) / static_cast<float>(g));
+          grid_m_.emplace_back((t.x - centre.x) * metres_per_px_x_, (t.y - centre.y) * metres_per_px_y_, 0.0f);
+          grid_px_.push_back(apply(dense.H_image_template, t));
+        }
+      }
+      auto refined = solve_planar_pose(grid_m_, grid_px_, pnp_camera);
+      if (refined) {
+        out.T_cam_target = refined->T_cam_target;
+        out.dense_refined = true;
+        last_H_ = dense.H_image_template;  // a better prediction for the next frame
+      }
+    }
   }
   return out;
 }

@@ -18,6 +18,7 @@
 #include "edgepose/est/planar_target/binary_matcher.hpp"
 #include "edgepose/est/planar_target/camera_intrinsics.hpp"
 #include "edgepose/est/planar_target/deblur.hpp"
+#include "edgepose/est/planar_target/dense_homography.hpp"
 #include "edgepose/est/planar_target/fast_hessian.hpp"
 #include "edgepose/est/planar_target/wiener_deblur.hpp"
 
@@ -98,6 +99,12 @@ class PlanarTargetLocator {
     bool tracking = true;                  ///< reuse the last homography to predict and search
     float track_margin_px = 40.0f;         ///< search window grows by this around the prediction
     float track_radius_px = 20.0f;         ///< guided matching radius around predicted points
+    /// Photometric refinement of the feature homography (DenseHomography: inverse-compositional
+    /// Lucas-Kanade on the template level matching the target's image size); when it lowers the
+    /// photometric error and stays near the feature fit, the pose is solved from a
+    /// dense_grid x dense_grid grid of template points mapped by the refined homography.
+    DenseAlignConfig dense;
+    int dense_grid = 8;
   };
   /// Fixed capacities; scratch is allocated for them at construction.
   struct Capacity {
@@ -133,6 +140,13 @@ class PlanarTargetLocator {
     double reproj_px = 0.0;          ///< RMS over the inliers after LM
     double ambiguity_ratio = 0.0;    ///< other IPPE solution's error / chosen one's (inf: one pose)
     std::uint8_t degenerate_axes = 0;  ///< PoseMsg's bits: 3 (rx) and 4 (ry) when ambiguous
+    /// The photometric refinement: accepted (T_cam_target from the refined homography's grid),
+    /// its robust mean residual before / after (grey levels) and the template level it used.
+    /// Covariance, reproj_px and ambiguity_ratio stay the keypoints' (a conservative bound).
+    bool dense_refined = false;
+    double dense_error_before = 0.0;
+    double dense_error_after = 0.0;
+    int dense_level = -1;
   };
 
   PlanarTargetLocator(const Config& config, const Capacity& capacity);
@@ -186,6 +200,8 @@ class PlanarTargetLocator {
   bool fine_pass(const cv::Matx33d& H, cv::Size image, HomographyEstimate& est) noexcept;
   void predict(const cv::Matx33d& H) noexcept;
   void collect(const std::vector<Match>& matches) noexcept;
+  void undistort_keypoints() noexcept;
+  cv::Rect window_of(const cv::Matx33d& H, float margin, cv::Size image) const noexcept;
 
   Config config_;
   Capacity capacity_;
@@ -206,6 +222,9 @@ class PlanarTargetLocator {
   bool have_template_ = false;
   bool have_target_ = false;
   CameraIntrinsics camera_;
+  CameraIntrinsics pinhole_;   ///< camera_ without distortion: PnP on undistorted points
+  LensDistortion lens_;        ///< keypoints are undistorted before the homography
+  DenseHomography dense_;
   // Tracking
   bool have_track_ = false;
   cv::Matx33d last_H_ = cv::Matx33d::eye();
@@ -237,6 +256,8 @@ class PlanarTargetLocator {
   std::vector<unsigned char> mask_;
   std::vector<cv::Point3f> object_m_;
   std::vector<cv::Point2f> image_px_;
+  std::vector<cv::Point3f> grid_m_;
+  std::vector<cv::Point2f> grid_px_;
 };
 
 }  // namespace edgepose::est::planar_target
