@@ -6,7 +6,7 @@ if(NOT TARGET edgepose_est_planar_target OR NOT EDGEPOSE_HAVE_OPENCV_IMGCODECS)
 endif()
 set(planar_samples_dir ${CMAKE_CURRENT_BINARY_DIR}/opencv_samples)
 edgepose_test(unit_planar_target LABEL unit
-              SOURCES unit/planar_target_graf_test.cpp unit/planar_target_pose_test.cpp unit/planar_target_features_test.cpp unit/planar_target_colour_test.cpp unit/planar_target_deblur_test.cpp
+              SOURCES unit/planar_target_graf_test.cpp unit/planar_target_pose_test.cpp unit/planar_target_features_test.cpp unit/planar_target_colour_test.cpp unit/planar_target_deblur_test.cpp unit/planar_target_dense_test.cpp
               DEPS edgepose::est_planar_target edgepose_dep::opencv)
 target_compile_definitions(unit_planar_target PRIVATE EDGEPOSE_OPENCV_SAMPLES_DIR="${planar_samples_dir}")
 

@@ -369,8 +369,10 @@ core::Status PlanarTargetLocator::configure_target(double width_m, double height
     return core::fail(core::make_error(core::Errc::invalid_argument, kWhere, "camera has no image size"));
   }
   camera_ = camera;
+  camera_.distortion = camera.distortion.clone();  // not the caller's buffer
   pinhole_ = camera;
-  pinhole_.distortion = cv::Mat::zeros(1, 5, CV_64F);
+  // A new Mat, not `= cv::Mat::zeros(...)`: a MatExpr is written into the shared buffer.
+  pinhole_.distortion = cv::Mat(1, 5, CV_64F, cv::Scalar(0.0));
   lens_ = LensDistortion(camera.K, camera.distortion);
   // Template pixel (u, v) -> target (x, y, 0): origin at the template centre, x right, y down.
   metres_per_px_x_ = static_cast<float>(width_m / template_size_.width);
