@@ -43,6 +43,9 @@ inline void apply_env(edgepose::est::planar_target::PlanarTargetLocator::Config&
     else if (k == "dense_points") c.dense.max_points = static_cast<int>(v);
     else if (k == "dense_grid") c.dense_grid = static_cast<int>(v);
     else if (k == "dense_huber") c.dense.huber_k = v;
+    else if (k == "dense_shift_px") c.dense.max_corner_shift_px = v;
+    else if (k == "dense_shift_rel") c.dense.max_corner_shift_rel = v;
+    else if (k == "dense_wide_zncc") c.dense.wide_min_zncc = v;
     else if (k == "fine_min_inliers") c.fine_min_inliers = static_cast<int>(v);
     at = end + 1;
   }

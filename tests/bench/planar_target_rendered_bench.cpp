@@ -460,8 +460,14 @@ TEST(PlanarTargetRenderedBench, DiagnoseStages) {
     }
     auto r = loc.locate(img);
     const char* status = !r ? "error" : !r->found ? "miss" : r->status == edgepose::core::PoseStatus::degenerate ? "ambig" : "ok";
-    std::printf("%5.1f %5.0f %6zu %6d | %5d %5d %5d %5d | %6d %6d %7s %d/%d/%d/%d\n", truth.T.topRightCorner<3, 1>().norm(),
+    double corner_err = -1.0;  // the locator's homography against the truth (even when it said miss)
+    if (r) {
+      corner_err = 0.0;
+      for (std::size_t i = 0; i < 4; ++i) corner_err = std::max(corner_err, static_cast<double>(cv::norm(r->homography.corners_px[i] - quad[i])));
+    }
+    std::printf("%5.1f %5.0f %6zu %6d | %5d %5d %5d %5d | %6d %6d %7s %d/%d/%d/%d corner err %.1f px zncc %.2f\n", truth.T.topRightCorner<3, 1>().norm(),
                 truth.tilt_deg, ik.size(), in_quad, vis, rep, d80, nn, r ? r->homography.matches : -1,
-                r ? r->homography.inliers : -1, status, rep_level[0], rep_level[1], rep_level[2], rep_level[3]);
+                r ? r->homography.inliers : -1, status, rep_level[0], rep_level[1], rep_level[2], rep_level[3],
+                corner_err, r ? r->dense_zncc : 0.0);
   }
 }

@@ -169,9 +169,16 @@ double DenseHomography::cost(const Level& level, const cv::Mat& image, double im
   if (sigma <= 0.0) sigma = s;
   const double c = config_.huber_k * s;
   double sum = 0.0;
+  double st = 0, si = 0, stt = 0, sii = 0, sti = 0;
   for (std::size_t i = 0; i < level.pixels.size(); ++i) {
-    if (valid_[i]) sum += std::min(static_cast<double>(std::abs(residual_[i])), c);
+    if (!valid_[i]) continue;
+    sum += std::min(static_cast<double>(std::abs(residual_[i])), c);
+    const double t = level.pixels[i].t, v = value_[i];
+    st += t; si += v; stt += t * t; sii += v * v; sti += t * v;
   }
+  const double n = valid;
+  const double vt = stt - st * st / n, vi = sii - si * si / n;
+  zncc_ = vt > 0 && vi > 0 ? (sti - st * si / n) / std::sqrt(vt * vi) : 0.0;
   return sum / valid;
 }
 
@@ -259,6 +266,7 @@ DenseHomography::Outcome DenseHomography::refine(const cv::Mat& image, const cv:
   if (out.iterations < 0) return out;
   out.error_after = cost(levels_[static_cast<std::size_t>(L)], image, 1.0, lens, G, sigma, valid);
   out.points = valid;
+  out.zncc = zncc_;
   const cv::Matx33d Hr = G * N_;
   const double Wt = template_size_.width, Ht = template_size_.height;
   double diag = 0.0;
@@ -271,7 +279,8 @@ DenseHomography::Outcome DenseHomography::refine(const cv::Mat& image, const cv:
   }
   diag = std::max(std::hypot(before[2].x - before[0].x, before[2].y - before[0].y),
                   std::hypot(before[3].x - before[1].x, before[3].y - before[1].y));
-  const double limit = std::max(config_.max_corner_shift_px, config_.max_corner_shift_rel * diag);
+  const double limit = std::max({config_.max_corner_shift_px, config_.max_corner_shift_rel * diag,
+                                 zncc_ >= config_.wide_min_zncc ? config_.wide_shift_rel * diag : 0.0});
   const bool enough = valid >= static_cast<int>(config_.min_valid_share * static_cast<double>(levels_[static_cast<std::size_t>(L)].pixels.size()));
   if (enough && std::isfinite(out.error_after) && out.error_after < out.error_before && out.corner_shift_px <= limit) {
     out.accepted = true;

@@ -742,19 +742,9 @@ core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate_impl(const
     out.dense_level = dense.level;
     out.dense_error_before = dense.error_before;
     out.dense_error_after = dense.error_after;
+    out.dense_zncc = dense.zncc;
     if (dense.accepted) {
-      grid_m_.clear();
-      grid_px_.clear();
-      const int g = std::max(2, config_.dense_grid);
-      for (int j = 0; j < g; ++j) {
-        for (int i = 0; i < g; ++i) {
-          const cv::Point2f t((static_cast<float>(i) + 0.5f) * static_cast<float>(template_size_.width) / static_cast<float>(g),
-                              (static_cast<float>(j) + 0.5f) * static_cast<float>(template_size_.height) / static_cast<float>(g));
-          grid_m_.emplace_back((t.x - centre.x) * metres_per_px_x_, (t.y - centre.y) * metres_per_px_y_, 0.0f);
-          grid_px_.push_back(apply(dense.H_image_template, t));
-        }
-      }
-      auto refined = solve_planar_pose(grid_m_, grid_px_, pnp_camera);
+      auto refined = grid_pose(dense.H_image_template);
       if (refined) {
         out.T_cam_target = refined->T_cam_target;
         out.dense_refined = true;
@@ -763,6 +753,23 @@ core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate_impl(const
     }
   }
   return out;
+}
+
+// The pose from a dense_grid x dense_grid grid of template points mapped by H (undistorted px).
+core::Result<PlanarPoseResult> PlanarTargetLocator::grid_pose(const cv::Matx33d& H) noexcept {
+  grid_m_.clear();
+  grid_px_.clear();
+  const cv::Point2f centre(0.5f * static_cast<float>(template_size_.width), 0.5f * static_cast<float>(template_size_.height));
+  const int g = std::max(2, config_.dense_grid);
+  for (int j = 0; j < g; ++j) {
+    for (int i = 0; i < g; ++i) {
+      const cv::Point2f t((static_cast<float>(i) + 0.5f) * static_cast<float>(template_size_.width) / static_cast<float>(g),
+                          (static_cast<float>(j) + 0.5f) * static_cast<float>(template_size_.height) / static_cast<float>(g));
+      grid_m_.emplace_back((t.x - centre.x) * metres_per_px_x_, (t.y - centre.y) * metres_per_px_y_, 0.0f);
+      grid_px_.push_back(apply(H, t));
+    }
+  }
+  return solve_planar_pose(grid_m_, grid_px_, lens_.identity() ? camera_ : pinhole_);
 }
 
 core::PoseMsg PlanarTargetLocator::to_pose(const Result& result, const core::FrameMeta& meta,

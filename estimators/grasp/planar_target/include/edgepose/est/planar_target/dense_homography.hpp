@@ -22,6 +22,11 @@ struct DenseAlignConfig {
   double huber_k = 1.345;        ///< Huber threshold in robust sigmas (MAD of the residuals)
   double max_corner_shift_px = 4.0;  ///< accepted only if no template corner moves further (image px) ...
   double max_corner_shift_rel = 0.03;  ///< ... or than this share of the quad's diagonal, whichever is larger
+  /// A refined alignment this well correlated (ZNCC) may move the corners up to wide_shift_rel of
+  /// the diagonal: a steep far view's feature homography extrapolates its corners from a patch
+  /// of inliers (a 4 m, 60 deg view of the bench: 26 px off on a ~90 px quad, refined to < 1 deg).
+  double wide_min_zncc = 0.9;
+  double wide_shift_rel = 0.3;
   double min_valid_share = 0.5;  ///< of the selected pixels that must land inside the image
 };
 
@@ -42,6 +47,7 @@ class DenseHomography {
     double error_before = 0.0;   ///< robust mean |residual| (grey levels) at the input homography
     double error_after = 0.0;    ///< the same at the refined one (same sigma)
     double corner_shift_px = 0.0;  ///< largest template-corner displacement, input -> refined
+    double zncc = 0.0;           ///< normalised cross-correlation template / image at the refined one
     int level = 0;               ///< template pyramid level used (0: full size)
     int points = 0;              ///< selected pixels that landed in the image at the end
     int iterations = 0;
@@ -84,6 +90,7 @@ class DenseHomography {
   std::vector<float> residual_;
   std::vector<float> weight_;           ///< Huber weights of the last step
   std::vector<float> abs_scratch_;      ///< for the median
+  double zncc_ = 0.0;                   ///< of the last cost() call
 };
 
 }  // namespace edgepose::est::planar_target

@@ -20,6 +20,7 @@
 #include "edgepose/est/planar_target/deblur.hpp"
 #include "edgepose/est/planar_target/dense_homography.hpp"
 #include "edgepose/est/planar_target/fast_hessian.hpp"
+#include "edgepose/est/planar_target/planar_pose.hpp"
 #include "edgepose/est/planar_target/wiener_deblur.hpp"
 
 namespace edgepose::est::planar_target {
@@ -144,6 +145,7 @@ class PlanarTargetLocator {
     /// its robust mean residual before / after (grey levels) and the template level it used.
     /// Covariance, reproj_px and ambiguity_ratio stay the keypoints' (a conservative bound).
     bool dense_refined = false;
+    double dense_zncc = 0.0;         ///< template / image correlation at the refined homography
     double dense_error_before = 0.0;
     double dense_error_after = 0.0;
     int dense_level = -1;
@@ -190,6 +192,7 @@ class PlanarTargetLocator {
   void match_channels(bool guided, float radius_px) noexcept;
   core::Result<HomographyEstimate> homography_impl(const cv::Mat& image, bool rgb) noexcept;
   core::Result<Result> locate_impl(const cv::Mat& image, bool rgb) noexcept;
+  core::Result<PlanarPoseResult> grid_pose(const cv::Matx33d& H) noexcept;
   core::Status add_template_view(const cv::Mat& view, const cv::Matx23d& view_to_template, int max_keypoints,
                                  std::vector<cv::KeyPoint>& points, cv::Mat& descriptors);
   int template_rows() const noexcept;
