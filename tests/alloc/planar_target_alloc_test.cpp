@@ -11,6 +11,8 @@
 
 #include "alloc_counter.hpp"
 #include "edgepose/est/planar_target/binary_matcher.hpp"
+#include "edgepose/est/planar_target/dense_homography.hpp"
+#include "edgepose/est/planar_target/lens_distortion.hpp"
 #include "edgepose/est/planar_target/fast_hessian.hpp"
 #include "edgepose/est/planar_target/planar_target.hpp"
 
@@ -72,6 +74,34 @@ TEST(PlanarTargetAlloc, DetectorAndMatcherAllocateNothingAfterWarmup) {
     EXPECT_EQ(scope.counted().total(), 0U) << "match: news " << scope.counted().news << ", mallocs " << scope.counted().mallocs;
   }
   EXPECT_FALSE(matches.empty());
+}
+
+// The photometric refinement and the lens model after configure(): nothing (without the coarse
+// level, whose cv::resize is an allocation boundary; with it, only OpenCV's row buffers).
+TEST(PlanarTargetAlloc, DenseRefinementAllocatesNothing) {
+  const cv::Mat tmpl = scene(4)(cv::Rect(100, 80, 400, 300)).clone();
+  cv::Mat frame(480, 640, CV_8UC1, cv::Scalar(90));
+  cv::Mat shrunk;
+  cv::resize(tmpl, shrunk, cv::Size(200, 150), 0, 0, cv::INTER_AREA);
+  shrunk.copyTo(frame(cv::Rect(150, 120, 200, 150)));
+  pt::DenseAlignConfig config;
+  config.coarse_iterations = 0;
+  pt::DenseHomography dense(config, 640, 480);
+  ASSERT_TRUE(dense.configure(tmpl).has_value());
+  const cv::Mat dist = (cv::Mat_<double>(1, 5) << -0.1, 0.01, 0.0, 0.0, 0.0);
+  const pt::LensDistortion none, lens(cv::Matx33d(600, 0, 320, 0, 600, 240, 0, 0, 1), dist);
+  // Template px -> frame px: scale 0.5 and the paste offset, one px off to give it work.
+  const cv::Matx33d H(0.5, 0, 151.0, 0, 0.5, 119.5, 0, 0, 1);
+  ASSERT_TRUE(dense.refine(frame, H, none).accepted);  // warm-up
+  {
+    AllocationScope scope;
+    int accepted = 0;
+    for (int i = 0; i < 5; ++i) accepted += dense.refine(frame, H, none).accepted ? 1 : 0;
+    cv::Point2d p(10, 10);
+    for (int i = 0; i < 100; ++i) p = lens.undistort(lens.distort(p));
+    EXPECT_EQ(scope.counted().total(), 0U) << "refine: news " << scope.counted().news << ", mallocs " << scope.counted().mallocs;
+    EXPECT_EQ(accepted, 5);
+  }
 }
 
 TEST(PlanarTargetAlloc, WholeLocateAllocatesInsideOpenCV) {
