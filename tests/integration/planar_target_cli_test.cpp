@@ -76,10 +76,21 @@ TEST_F(TargetCli, JsonPoseOfARenderedViewAndNoPoseWithoutTheTarget) {
   EXPECT_GE(found["inliers"].get<int>(), 20);
   EXPECT_LT(found["reproj_px"].get<double>(), 2.0);
   EXPECT_GT(found["ms"].get<double>(), 0.0);
+  EXPECT_TRUE(found["dense"].get<bool>()) << line;  // the photometric refinement ran and was kept
   std::getline(lines, line);
   const auto missing = nlohmann::json::parse(line);
   EXPECT_FALSE(missing["found"].get<bool>()) << line;
   EXPECT_TRUE(missing["T"].is_null()) << line;  // never a pose
+
+  // --no-dense: keypoints only, the pose still within 1 % of range.
+  args = base();
+  args.insert(args.end(), {dir_ + "/view.png", "--json", "--no-dense"});
+  const CliResult k = run_cli(args, 60000);
+  ASSERT_EQ(k.exit_code, 0) << k.err;
+  const auto keypoints = nlohmann::json::parse(k.out.substr(0, k.out.find('\n')));
+  ASSERT_TRUE(keypoints["found"].get<bool>()) << k.out;
+  EXPECT_FALSE(keypoints["dense"].get<bool>()) << k.out;
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(keypoints["T"][i][3].get<double>(), t[i], 0.01 * cv::norm(t)) << k.out;
 }
 
 // --deblur wiener on a view smeared horizontally by 9 px (cv::blur with a 9 x 1 box: the truth):

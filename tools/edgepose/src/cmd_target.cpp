@@ -26,13 +26,13 @@ namespace {
 constexpr const char* kUsage =
     "usage: edgepose target locate --template T.png --target-size-m W H --camera K.yaml IMAGE...\n"
     "                              [--detector fast-hessian|orb] [--colour grey|invariant]\n"
-    "                              [--deblur off|rl|wiener] [--no-tracking] [--json]\n\n"
+    "                              [--deblur off|rl|wiener] [--no-tracking] [--no-dense] [--json]\n\n"
     "Finds the template (a flat textured target of W x H metres, the template's full extent) in each\n"
     "image and prints its pose. K.yaml is OpenCV FileStorage YAML (camera_matrix,\n"
     "distortion_coefficients, image_width, image_height); every image must have that size.\n"
     "--json: one line per image: {\"image\", \"found\", \"T\" (4x4 camera-from-target, m, row-major;\n"
     "target origin at the template centre, x right, y down, z into the target), \"inliers\",\n"
-    "\"reproj_px\", \"ms\", \"status\"}: status ok, or degenerate when the tilt is ambiguous (a small\n"
+    "\"reproj_px\", \"ms\", \"status\", \"dense\"}: status ok, or degenerate when the tilt is ambiguous (a small\n"
     "or far target: trust the position only); found false gives \"T\": null. Images are a sequence: after a find,\n"
     "the next image is searched around the last pose first (--no-tracking: every image from scratch).\n"
     "--colour invariant: detect on the Gaussian colour model's E and E_lambda/E channels (colour\n"
@@ -40,6 +40,9 @@ constexpr const char* kUsage =
     "--deblur rl: estimate the defocus blur of each search window and, when it exceeds 1.2 px,\n"
     "Richardson-Lucy deconvolve it before detection; --deblur wiener: estimate a linear motion\n"
     "blur (cepstrum) or else the defocus, and Wiener-deconvolve; both skip sharp images; default off.\n"
+    "The keypoint homography is refined photometrically (all the target's pixels, at the template\n"
+    "level matching its size) and the pose solved from it when that lowers the photometric error\n"
+    "(\"dense\": true); --no-dense: keypoints only. Keypoints are undistorted (K.yaml) before the fit.\n"
     "Bad arguments, an unreadable or featureless template, a missing K.yaml or an image of the\n"
     "wrong size or format: one line, exit 2.";
 
@@ -58,6 +61,7 @@ struct LocateArgs {
   std::string deblur = "off";
   bool json = false;
   bool tracking = true;
+  bool dense = true;
   bool help = false;
   std::vector<std::string> images;
 };
@@ -79,6 +83,8 @@ std::string parse(int argc, char** argv, LocateArgs& a) {
       a.json = true;
     } else if (arg == "--no-tracking") {
       a.tracking = false;
+    } else if (arg == "--no-dense") {
+      a.dense = false;
     } else if (arg == "--template" || arg == "--camera" || arg == "--detector" || arg == "--colour" ||
                arg == "--deblur") {
       const char* v = value();
@@ -154,6 +160,7 @@ int locate(const LocateArgs& a) {
   pt::PlanarTargetLocator::Config config;
   config.detector = a.detector == "orb" ? pt::Detector::orb : pt::Detector::fast_hessian;
   config.tracking = a.tracking;
+  config.dense.enabled = a.dense;
   if (a.colour == "invariant") config.preprocess.colour = pt::ColourModel::geusebroek_e;
   if (a.deblur == "rl") config.preprocess.deblur = pt::Deblur::richardson_lucy;
   if (a.deblur == "wiener") config.preprocess.deblur = pt::Deblur::wiener;
@@ -183,7 +190,7 @@ int locate(const LocateArgs& a) {
       j.add("image", path).add("found", r->found).add("status", core::to_string(r->status)).add_raw("T", r->found ? pose_json(r->T_cam_target) : "null")
           .add("inliers", static_cast<std::uint64_t>(r->homography.inliers))
           .add_raw("reproj_px", r->found ? std::to_string(r->reproj_px) : "null")
-          .add("ms", ms).add("tracked", r->homography.tracked);
+          .add("ms", ms).add("tracked", r->homography.tracked).add("dense", r->dense_refined);
       if (a.deblur != "off") j.add("blur_sigma_px", static_cast<double>(r->homography.blur_sigma_px)).add("deblurred", r->homography.deblurred);
       if (a.deblur == "wiener") j.add("motion_blur_px", static_cast<double>(r->homography.motion_blur_px));
       std::puts(j.str().c_str());
