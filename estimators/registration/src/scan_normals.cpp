@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "edgepose/est/registration/neighbour_cells.hpp"
+
 namespace edgepose::est {
 
 namespace {
@@ -12,8 +14,6 @@ namespace {
 // directions (the same tests VoxelMap applies to its voxels' planes).
 constexpr double kPlanarRatio = 0.1;
 constexpr double kMinSpreadRatio = 0.05;
-// Cells are half the largest radius wide: two cells each way cover any neighbourhood.
-constexpr int kMaxReach = 2;
 }  // namespace
 
 bool plane_normal(const Eigen::Matrix3d& cov, Eigen::Vector3d& normal) noexcept {
@@ -31,7 +31,7 @@ ScanNormals::ScanNormals(const Config& config, std::size_t max_points)
       cell_of_point_(max_points),
       cell_start_(max_points + 1),
       cell_fill_(max_points),
-      order_(max_points),
+      sorted_(max_points),
       cell_key_(max_points) {}
 
 void ScanNormals::compute(std::span<const Eigen::Vector3d> points, std::vector<Eigen::Vector3f>& normals) noexcept {
@@ -42,7 +42,7 @@ void ScanNormals::compute(std::span<const Eigen::Vector3d> points, std::vector<E
 }
 
 void ScanNormals::index(std::span<const Eigen::Vector3d> points) noexcept {
-  points_ = points.first(std::min(points.size(), order_.size()));  // beyond capacity: no normal
+  points_ = points.first(std::min(points.size(), sorted_.size()));  // beyond capacity: no normal
   index_.clear();
   const double inv = 1.0 / cell_m_;
   std::size_t cells = 0;
@@ -65,7 +65,7 @@ void ScanNormals::index(std::span<const Eigen::Vector3d> points) noexcept {
   }
   for (std::size_t i = 0; i < points_.size(); ++i) {
     const auto c = static_cast<std::size_t>(cell_of_point_[i]);
-    order_[static_cast<std::size_t>(cell_start_[c] + cell_fill_[c]++)] = static_cast<std::int32_t>(i);
+    sorted_[static_cast<std::size_t>(cell_start_[c] + cell_fill_[c]++)] = points_[i];
   }
 }
 
@@ -75,44 +75,29 @@ Eigen::Vector3f ScanNormals::normal_at(std::size_t i) const noexcept {
   const Eigen::Vector3d& p = points_[i];
   const double radius = std::clamp(config_.radius_per_range * p.norm(), config_.min_radius_m, config_.max_radius_m);
   const double radius_sq = radius * radius;
-  const int reach = std::min(static_cast<int>(std::ceil(radius * inv - 1e-9)), kMaxReach);
+  const int reach = std::min(static_cast<int>(std::ceil(radius * inv - 1e-9)), NeighbourCells::kMaxReach);
   const VoxelKey home = cell_key_[static_cast<std::size_t>(cell_of_point_[i])];
-  // Per axis, the cell offsets whose slab comes within the radius (gap^2 to it), so the cells
-  // a sphere cannot touch cost no hash lookup.
-  const Eigen::Vector3d local = p * inv - home.cast<double>();  // inside the home cell, [0, 1)^3
-  double gap[3][2 * kMaxReach + 1];
-  int offsets[3][2 * kMaxReach + 1];
-  int n_offsets[3];
-  for (int a = 0; a < 3; ++a) {
-    n_offsets[a] = 0;
-    for (int d = -reach; d <= reach; ++d) {
-      const double g = d < 0 ? (local(a) - d - 1) * cell_m_ : d > 0 ? (d - local(a)) * cell_m_ : 0.0;
-      if (g * g > radius_sq) continue;
-      gap[a][n_offsets[a]] = g * g;
-      offsets[a][n_offsets[a]++] = d;
-    }
-  }
-  // Moments about p itself: the fitted plane passes near the point it is used for.
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
+  // Moments about p itself: the fitted plane passes near the point it is used for. The six
+  // distinct second moments are summed as scalars (the matrix is symmetric).
+  double sx = 0, sy = 0, sz = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
   int count = 0;
-  for (int x = 0; x < n_offsets[0]; ++x) {
-    for (int y = 0; y < n_offsets[1]; ++y) {
-      for (int z = 0; z < n_offsets[2]; ++z) {
-        if (gap[0][x] + gap[1][y] + gap[2][z] > radius_sq) continue;
-        const std::int32_t c = index_.find(home + VoxelKey(offsets[0][x], offsets[1][y], offsets[2][z]));
-        if (c == VoxelHashIndex::kNone) continue;
-        const auto cu = static_cast<std::size_t>(c);
-        for (std::int32_t k = cell_start_[cu]; k < cell_start_[cu + 1]; ++k) {
-          const Eigen::Vector3d d = points_[static_cast<std::size_t>(order_[static_cast<std::size_t>(k)])] - p;
-          if (d.squaredNorm() > radius_sq) continue;
-          sum += d;
-          sum_sq.noalias() += d * d.transpose();
-          ++count;
-        }
-      }
+  const NeighbourCells cells(p * inv - home.cast<double>(), cell_m_, reach, radius_sq);
+  cells.for_each(radius_sq, [&](const VoxelKey& offset) {
+    const std::int32_t c = index_.find(home + offset);
+    if (c == VoxelHashIndex::kNone) return;
+    const auto cu = static_cast<std::size_t>(c);
+    const auto end = static_cast<std::size_t>(cell_start_[cu + 1]);
+    for (auto k = static_cast<std::size_t>(cell_start_[cu]); k < end; ++k) {
+      const double dx = sorted_[k].x() - p.x(), dy = sorted_[k].y() - p.y(), dz = sorted_[k].z() - p.z();
+      if (dx * dx + dy * dy + dz * dz > radius_sq) continue;
+      sx += dx, sy += dy, sz += dz;
+      xx += dx * dx, xy += dx * dy, xz += dx * dz, yy += dy * dy, yz += dy * dz, zz += dz * dz;
+      ++count;
     }
-  }
+  });
+  const Eigen::Vector3d sum(sx, sy, sz);
+  Eigen::Matrix3d sum_sq;
+  sum_sq << xx, xy, xz, xy, yy, yz, xz, yz, zz;
   if (count < config_.min_points) return Eigen::Vector3f::Zero();
   const Eigen::Vector3d mean = sum / count;
   Eigen::Vector3d normal;

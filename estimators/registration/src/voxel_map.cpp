@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "edgepose/est/registration/neighbour_cells.hpp"
 #include "edgepose/est/registration/scan_normals.hpp"
 
 namespace edgepose::est {
@@ -139,33 +140,12 @@ bool VoxelMap::nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbou
   // The home voxel first: its nearest point usually bounds the search so tightly that no
   // neighbour's box can beat it, which saves most of the 26 neighbour lookups.
   if (const std::int32_t home = index_.find(center); home != VoxelHashIndex::kNone) scan(home);
-  // Per axis, the neighbour offsets whose slab is nearer than the best so far: usually none,
-  // so most queries end here. gap[a][d + 1] is the squared distance to the slab at offset d.
-  const Eigen::Vector3d local = q * inv_voxel_ - center.cast<double>();  // position inside its voxel, [0, 1)^3
-  const double voxel_sq = config_.voxel_m * config_.voxel_m;
-  double gap[3][3];
-  int offsets[3][3];
-  int count[3];
-  for (int a = 0; a < 3; ++a) {
-    gap[a][0] = local(a) * local(a) * voxel_sq;
-    gap[a][1] = 0;
-    gap[a][2] = (1 - local(a)) * (1 - local(a)) * voxel_sq;
-    count[a] = 0;
-    for (int d = -1; d <= 1; ++d) {
-      if (gap[a][d + 1] < best) offsets[a][count[a]++] = d;
-    }
-  }
-  for (int i = 0; i < count[0]; ++i) {
-    for (int j = 0; j < count[1]; ++j) {
-      for (int k = 0; k < count[2]; ++k) {
-        const int dx = offsets[0][i], dy = offsets[1][j], dz = offsets[2][k];
-        if (dx == 0 && dy == 0 && dz == 0) continue;
-        // Distance from q to the neighbour voxel's box: skip it if that already loses.
-        if (gap[0][dx + 1] + gap[1][dy + 1] + gap[2][dz + 1] >= best) continue;
-        if (const std::int32_t slot = index_.find(center + VoxelKey(dx, dy, dz)); slot != VoxelHashIndex::kNone) scan(slot);
-      }
-    }
-  }
+  // Then the neighbours whose box is nearer than the best so far: usually none.
+  const NeighbourCells cells(q * inv_voxel_ - center.cast<double>(), config_.voxel_m, 1, best);
+  cells.for_each(best, [&](const VoxelKey& offset) {
+    if (offset.isZero()) return;
+    if (const std::int32_t slot = index_.find(center + offset); slot != VoxelHashIndex::kNone) scan(slot);
+  });
   if (best_slot == VoxelHashIndex::kNone) return false;
   const std::size_t at = static_cast<std::size_t>(best_slot) * static_cast<std::size_t>(config_.max_points_per_voxel) +
                          static_cast<std::size_t>(best_i);
@@ -180,23 +160,20 @@ VoxelMap::Moments VoxelMap::moments_around(const VoxelKey& key, const Eigen::Vec
                                            double radius_m) const noexcept {
   Moments m;
   const double radius_sq = radius_m * radius_m;
-  for (int dx = -1; dx <= 1; ++dx) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dz = -1; dz <= 1; ++dz) {
-        const std::int32_t slot = index_.find(key + VoxelKey(dx, dy, dz));
-        if (slot == VoxelHashIndex::kNone) continue;
-        const Record& r = records_[static_cast<std::size_t>(slot)];
-        const Eigen::Vector3d* pts = points_of(static_cast<std::size_t>(slot));
-        for (int i = 0; i < r.count; ++i) {
-          const Eigen::Vector3d d = pts[i] - origin;
-          if (d.squaredNorm() > radius_sq) continue;
-          m.sum += d;
-          m.sum_sq.noalias() += d * d.transpose();
-          ++m.n;
-        }
-      }
+  const NeighbourCells cells(origin * inv_voxel_ - key.cast<double>(), config_.voxel_m, 1, radius_sq);
+  cells.for_each(radius_sq, [&](const VoxelKey& offset) {
+    const std::int32_t slot = index_.find(key + offset);
+    if (slot == VoxelHashIndex::kNone) return;
+    const Record& r = records_[static_cast<std::size_t>(slot)];
+    const Eigen::Vector3d* pts = points_of(static_cast<std::size_t>(slot));
+    for (int i = 0; i < r.count; ++i) {
+      const Eigen::Vector3d d = pts[i] - origin;
+      if (d.squaredNorm() > radius_sq) continue;
+      m.sum += d;
+      m.sum_sq.noalias() += d * d.transpose();
+      ++m.n;
     }
-  }
+  });
   return m;
 }
 
