@@ -140,19 +140,27 @@ bool VoxelMap::nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbou
   // The home voxel first: its nearest point usually bounds the search so tightly that no
   // neighbour's box can beat it, which saves most of the 26 neighbour lookups.
   if (const std::int32_t home = index_.find(center); home != VoxelHashIndex::kNone) scan(home);
-  // Then the neighbours whose box is nearer than the best so far: usually none.
-  const NeighbourCells cells(q * inv_voxel_ - center.cast<double>(), config_.voxel_m, 1, best);
+  // Then the neighbours whose box is nearer than the best so far: usually none, which the
+  // distance to the home voxel's nearest face shows at once.
+  const Eigen::Vector3d local = q * inv_voxel_ - center.cast<double>();
+  const double face = config_.voxel_m * std::min(local.minCoeff(), 1.0 - local.maxCoeff());
+  if (best_slot != VoxelHashIndex::kNone && face * face >= best) return finish(best_slot, best_i, best, out);
+  const NeighbourCells cells(local, config_.voxel_m, 1, best);
   cells.for_each(best, [&](const VoxelKey& offset) {
     if (offset.isZero()) return;
     if (const std::int32_t slot = index_.find(center + offset); slot != VoxelHashIndex::kNone) scan(slot);
   });
-  if (best_slot == VoxelHashIndex::kNone) return false;
-  const std::size_t at = static_cast<std::size_t>(best_slot) * static_cast<std::size_t>(config_.max_points_per_voxel) +
-                         static_cast<std::size_t>(best_i);
+  return finish(best_slot, best_i, best, out);
+}
+
+bool VoxelMap::finish(std::int32_t slot, int i, double distance_sq, Neighbour& out) const noexcept {
+  if (slot == VoxelHashIndex::kNone) return false;
+  const std::size_t at = static_cast<std::size_t>(slot) * static_cast<std::size_t>(config_.max_points_per_voxel) +
+                         static_cast<std::size_t>(i);
   out.point = points_[at];
   out.normal = normals_[at].cast<double>();
-  out.voxel = best_slot;
-  out.distance_sq = best;
+  out.voxel = slot;
+  out.distance_sq = distance_sq;
   return true;
 }
 

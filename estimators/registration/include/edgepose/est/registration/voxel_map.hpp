@@ -79,6 +79,8 @@ class VoxelMap {
     int farthest = 0;  ///< index of the point measured at the longest range
   };
   void rebuild_index() noexcept;
+  /// Fills `out` with point i of voxel record `slot` (kNone: nothing found, false).
+  bool finish(std::int32_t slot, int i, double distance_sq, Neighbour& out) const noexcept;
   /// Where a point measured at `range` goes in voxel record `r`: a free slot, the farthest
   /// point's slot when this one was measured at under half its range, or -1 (ignored).
   int slot_for(const Record& r, std::size_t base, float range) const noexcept;
