@@ -14,7 +14,7 @@ TEST(OdometryAllocations, UpdateIsAllocationFreeAfterWarmup) {
   // Two real outdoor sweeps, alternated: the map keeps changing, so no path stays unexercised.
   const std::vector<core::Point> a = load_cloud(shared_data("lidar_pair_outdoor/251370668.pcd"));
   const std::vector<core::Point> b = load_cloud(shared_data("lidar_pair_outdoor/251371071.pcd"));
-  for (auto method : {est::IcpMethod::point_to_plane, est::IcpMethod::point_to_point, est::IcpMethod::ndt}) {
+  for (auto method : {est::IcpMethod::point_to_plane, est::IcpMethod::point_to_point, est::IcpMethod::ndt, est::IcpMethod::gicp}) {
     for (auto mode : {est::LidarOdometry::Mode::frame_to_map, est::LidarOdometry::Mode::frame_to_frame}) {
       est::LidarOdometry::Config config;
       config.icp.method = method;

@@ -119,7 +119,12 @@ TEST(Icp, RealOutdoorPairWithin5cmAndHalfADegree) {
   source_ds.reserve(200000);
   grid.downsample(target, 0.25, target_ds);
   grid.downsample(source_all, 0.5, source_ds);
-  for (IcpMethod method : {IcpMethod::point_to_plane, IcpMethod::point_to_point, IcpMethod::ndt}) {
+  // GICP also wants the source's own normals (its covariances are flat along them).
+  ScanNormals source_normal_fit({}, source_ds.size());
+  std::vector<Eigen::Vector3f> source_normals;
+  source_normals.reserve(source_ds.size());
+  source_normal_fit.compute(source_ds, source_normals);
+  for (IcpMethod method : {IcpMethod::point_to_plane, IcpMethod::gicp, IcpMethod::point_to_point, IcpMethod::ndt}) {
     VoxelMap::Config mc{method == IcpMethod::ndt ? 1.0 : 0.5, 20, 200};
     VoxelMap map(mc, 200000);
     add_with_normals(map, target_ds);
@@ -129,12 +134,14 @@ TEST(Icp, RealOutdoorPairWithin5cmAndHalfADegree) {
     cfg.degeneracy_threshold = 0;
     // Coarse-to-fine correspondence distance, as the odometry's adaptive threshold does.
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    for (double d : {2.0, 1.0, 0.5}) T = align(source_ds, map, T, d, d / 3, cfg).T_map_source;
+    const std::span<const Eigen::Vector3f> own_normals =
+        method == IcpMethod::gicp ? std::span<const Eigen::Vector3f>(source_normals) : std::span<const Eigen::Vector3f>();
+    for (double d : {2.0, 1.0, 0.5}) T = align(source_ds, map, T, d, d / 3, cfg, own_normals).T_map_source;
     const Eigen::Matrix4d err = reference.inverse() * T.matrix();
     const double err_m = err.block<3, 1>(0, 3).norm();
     const double err_deg = rotation_deg(err.block<3, 3>(0, 0));
     SCOPED_TRACE(std::string(to_string(method)));
-    if (method == IcpMethod::point_to_plane) {
+    if (method == IcpMethod::point_to_plane || method == IcpMethod::gicp) {
       EXPECT_LT(err_m, 0.05);
       EXPECT_LT(err_deg, 0.5);
     } else {

@@ -8,6 +8,9 @@ namespace edgepose::est {
 
 namespace {
 
+// GICP's covariance across a surface relative to along it (Segal et al. use 0.001).
+constexpr double kGicpFlatness = 1e-3;
+
 struct Accumulator {
   Matrix6d H = Matrix6d::Zero();
   // Geometric constraint of the correspondences: n n^T terms of those on planar surfaces only,
@@ -75,6 +78,22 @@ void accumulate(std::span<const Eigen::Vector3d> source, std::span<const Eigen::
       has_normal = std::abs(nn.normal.dot(T.linear() * source_normals[i].cast<double>())) >= config.normal_agreement_cos;
     }
     if (has_normal) acc.add_constraint(p, nn.normal);
+    if (config.method == IcpMethod::gicp) {
+      // Plane-to-plane GICP: each point's covariance is flat along its normal, C = I - (1 - eps) n n^T
+      // (Segal, Haehnel, Thrun, RSS 2009, Sec. III-B); a point without a normal is isotropic.
+      if (!has_normal) continue;
+      Eigen::Matrix3d C = 2.0 * Eigen::Matrix3d::Identity() - (1.0 - kGicpFlatness) * nn.normal * nn.normal.transpose();
+      if (!source_normals.empty() && !source_normals[i].isZero(0)) {
+        const Eigen::Vector3d ns = T.linear() * source_normals[i].cast<double>();
+        C.noalias() -= (1.0 - kGicpFlatness) * ns * ns.transpose();
+      }
+      const Eigen::Matrix3d M = C.inverse();
+      const double r = std::sqrt(d.dot(M * d));
+      acc.add_point(p, d, robust_weight(config.kernel, r, scale) * M);
+      acc.sum_sq += r * r;
+      ++acc.n;
+      continue;
+    }
     if (config.method == IcpMethod::point_to_plane) {
       // Only points with a normal: a point-to-point fallback would let the lidar's own ring
       // pattern, which moves with the sensor, pull the estimate towards zero motion along a wall.
@@ -99,12 +118,13 @@ std::string_view to_string(IcpMethod m) noexcept {
     case IcpMethod::point_to_point: return "icp-p2p";
     case IcpMethod::point_to_plane: return "icp-p2l";
     case IcpMethod::ndt: return "ndt";
+    case IcpMethod::gicp: return "gicp";
   }
   return "unknown";
 }
 
 std::optional<IcpMethod> parse_icp_method(std::string_view name) noexcept {
-  for (auto m : {IcpMethod::point_to_point, IcpMethod::point_to_plane, IcpMethod::ndt}) {
+  for (auto m : {IcpMethod::point_to_point, IcpMethod::point_to_plane, IcpMethod::ndt, IcpMethod::gicp}) {
     if (to_string(m) == name) return m;
   }
   return std::nullopt;

@@ -24,7 +24,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: edgepose odometry --input PATH [--format kitti|pcd|ply|pcap] [--lidar vlp16|hdl32e|os1 --meta M.json]\n"
-    "                         [--method icp-p2p|icp-p2l|ndt] [--mode f2f|map] [--config odometry.yaml]\n"
+    "                         [--method icp-p2p|icp-p2l|ndt|gicp] [--mode f2f|map] [--config odometry.yaml]\n"
     "                         [--prior PRIOR.txt] --output poses.txt [--json]\n\n"
     "Runs lidar odometry over a sequence (a folder of sweeps, or a KITTI sequence folder with velodyne/\n"
     "and times.txt) and writes one KITTI pose line per sweep (row-major 3x4, the first identity).\n"
@@ -69,7 +69,7 @@ int cmd_odometry(int argc, char** argv) {
   }
   if (auto m = args.option("--method")) {
     auto method = est::parse_icp_method(*m);
-    if (!method) return usage_error("--method: expected icp-p2p, icp-p2l or ndt, got '" + *m + "'");
+    if (!method) return usage_error("--method: expected icp-p2p, icp-p2l, ndt or gicp, got '" + *m + "'");
     config.icp.method = *method;
   }
   if (auto m = args.option("--mode")) {

@@ -27,7 +27,7 @@ void parse(const YAML::Node& root, est::LidarOdometry::Config& c) {
   Fields f(root, "");
   const std::string mode = f.one_of("mode", {"f2f", "map"}, false, c.mode == est::LidarOdometry::Mode::frame_to_frame ? "f2f" : "map");
   c.mode = mode == "f2f" ? est::LidarOdometry::Mode::frame_to_frame : est::LidarOdometry::Mode::frame_to_map;
-  const std::string method = f.one_of("method", {"icp-p2p", "icp-p2l", "ndt"}, false, std::string(est::to_string(c.icp.method)));
+  const std::string method = f.one_of("method", {"icp-p2p", "icp-p2l", "ndt", "gicp"}, false, std::string(est::to_string(c.icp.method)));
   c.icp.method = *est::parse_icp_method(method);
   const std::string kernel = f.one_of("kernel", {"none", "huber", "cauchy", "geman_mcclure"}, false,
                                       std::string(est::to_string(c.icp.kernel)));

@@ -18,10 +18,11 @@ enum class IcpMethod : std::uint8_t {
   point_to_point,  ///< r = T p - q, q the nearest map point (Besl & McKay 1992)
   point_to_plane,  ///< r = n . (T p - q), n the normal of map point q (Chen & Medioni 1992)
   ndt,             ///< r = T p - mu with the cell's inverse covariance, score-weighted (Magnusson 2009)
+  gicp,            ///< r = T p - q weighted by (C_q + R C_p R^T)^-1, plane-like C from each normal (Segal et al. 2009)
 };
 
 std::string_view to_string(IcpMethod m) noexcept;
-/// Parses the CLI names: icp-p2p, icp-p2l, ndt.
+/// Parses the CLI names: icp-p2p, icp-p2l, ndt, gicp.
 std::optional<IcpMethod> parse_icp_method(std::string_view name) noexcept;
 
 struct IcpConfig {
