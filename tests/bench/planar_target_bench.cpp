@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -25,7 +27,14 @@ double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
 }
-constexpr int kFrames = 31;
+// EDGEPOSE_BENCH_FRAMES=n: frames per row (default 31).
+const int kFrames = std::getenv("EDGEPOSE_BENCH_FRAMES") ? std::atoi(std::getenv("EDGEPOSE_BENCH_FRAMES")) : 31;
+// EDGEPOSE_BENCH_DETECTOR=orb|fast-hessian and EDGEPOSE_BENCH_MODE=scratch|tracking: one row
+// alone (for perf record); unset: all.
+bool selected(const char* var, const char* value) {
+  const char* v = std::getenv(var);
+  return v == nullptr || std::string(v) == value;
+}
 }  // namespace
 
 TEST(PlanarTargetBench, FrameTimes1280x720) {
@@ -45,7 +54,12 @@ TEST(PlanarTargetBench, FrameTimes1280x720) {
   cam.height = 720;
   for (pt::Detector det : {pt::Detector::fast_hessian, pt::Detector::orb}) {
     std::vector<double> scratch, track;
+    if (!selected("EDGEPOSE_BENCH_DETECTOR", det == pt::Detector::orb ? "orb" : "fast-hessian")) continue;
     for (bool tracking : {false, true}) {
+      if (!selected("EDGEPOSE_BENCH_MODE", tracking ? "tracking" : "scratch")) {
+        (tracking ? track : scratch).push_back(0.0);
+        continue;
+      }
       pt::PlanarTargetLocator::Config c;
       c.detector = det;
       c.tracking = tracking;
@@ -65,6 +79,7 @@ TEST(PlanarTargetBench, FrameTimes1280x720) {
     std::printf("%-12s from scratch %.1f ms, tracking %.1f ms (median of %d, one thread)\n",
                 det == pt::Detector::orb ? "orb" : "fast-hessian", median(scratch), median(track), kFrames);
   }
+  if (std::getenv("EDGEPOSE_BENCH_DETECTOR") || std::getenv("EDGEPOSE_BENCH_MODE")) return;
   // Deblurring on a view blurred by sigma 2.5 px (fast-hessian), from scratch and tracking.
   cv::Mat blurred;
   cv::GaussianBlur(img, blurred, cv::Size(0, 0), 2.5);

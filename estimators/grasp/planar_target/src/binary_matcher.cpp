@@ -3,6 +3,7 @@
 #include "edgepose/est/planar_target/binary_matcher.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -11,7 +12,9 @@ namespace edgepose::est::planar_target {
 BinaryMatcher::BinaryMatcher(std::size_t max_train) {
   best_query_of_train_.resize(max_train);
   best_distance_of_train_.resize(max_train);
-  by_y_.reserve(max_train);
+  cell_start_.resize(kMaxCells + 1);
+  cell_of_.resize(max_train);
+  order_.resize(max_train);
 }
 
 namespace {
@@ -29,17 +32,32 @@ inline int popcount64(std::uint64_t x) noexcept {
 }
 }  // namespace
 
-int BinaryMatcher::hamming(const std::uint8_t* a, const std::uint8_t* b) noexcept {
+namespace {
+template <bool kHw>
+[[gnu::always_inline]] inline int hamming_of(const std::uint8_t* a, const std::uint8_t* b) noexcept {
   int d = 0;
   for (int w = 0; w < 4; ++w) {  // 256 bits = 4 x 64
     std::uint64_t x = 0;
     std::uint64_t y = 0;
     std::memcpy(&x, a + 8 * w, 8);
     std::memcpy(&y, b + 8 * w, 8);
-    d += popcount64(x ^ y);
+    d += kHw ? __builtin_popcountll(x ^ y) : popcount64(x ^ y);
   }
   return d;
 }
+#if defined(__x86_64__) && !defined(__POPCNT__)
+// The guided matcher's per-candidate count, with the popcount instruction when the CPU has one
+// (picked at run time, as the brute-force scan below).
+[[gnu::target("popcnt")]] int hamming_hw(const std::uint8_t* a, const std::uint8_t* b) noexcept { return hamming_of<true>(a, b); }
+int hamming_sw(const std::uint8_t* a, const std::uint8_t* b) noexcept { return hamming_of<false>(a, b); }
+using Hamming = int (*)(const std::uint8_t*, const std::uint8_t*) noexcept;
+const Hamming kHamming = __builtin_cpu_supports("popcnt") ? hamming_hw : hamming_sw;
+#else
+int kHamming(const std::uint8_t* a, const std::uint8_t* b) noexcept { return hamming_of<true>(a, b); }
+#endif
+}  // namespace
+
+int BinaryMatcher::hamming(const std::uint8_t* a, const std::uint8_t* b) noexcept { return kHamming(a, b); }
 
 namespace {
 // One query row against every train row: best and second-best distance, and each train row's
@@ -131,32 +149,68 @@ void BinaryMatcher::match_guided(const cv::Mat& query, std::span<const cv::Point
   if (query.cols != 32 || train.cols != 32 || nt == 0) return;
   const float r2 = radius_px * radius_px;
   constexpr int kNone = std::numeric_limits<int>::max();
-  // Train points sorted by row: each query scans only the band |y - y_pred| <= radius.
-  by_y_.clear();
-  for (int t = 0; t < nt && by_y_.size() < by_y_.capacity(); ++t) {
-    by_y_.push_back({train_points[static_cast<std::size_t>(t)].pt.y, t});
+  // Train points in a grid of cells about `radius` wide (counting sort, no allocation): each
+  // query visits the 2 x 2 or 3 x 3 cells its disc reaches. (A row band sorted by y scanned ~20x
+  // more candidates than fall in the disc: perf, orb tracking.)
+  const int n = std::min(nt, static_cast<int>(order_.size()));
+  float x0 = std::numeric_limits<float>::max(), y0 = x0, x1 = -x0, y1 = -x0;
+  for (int t = 0; t < n; ++t) {
+    const cv::Point2f pt = train_points[static_cast<std::size_t>(t)].pt;
+    x0 = std::min(x0, pt.x); y0 = std::min(y0, pt.y); x1 = std::max(x1, pt.x); y1 = std::max(y1, pt.y);
   }
-  std::sort(by_y_.begin(), by_y_.end(), [](const YIndex& a, const YIndex& b) { return a.y < b.y; });
+  if (!(x1 >= x0) || !(y1 >= y0) || x1 - x0 > 1e6f || y1 - y0 > 1e6f) return;
+  float cell = std::max(1.0f, radius_px);
+  int gw = 0, gh = 0;
+  for (;;) {
+    gw = static_cast<int>((x1 - x0) / cell) + 1;
+    gh = static_cast<int>((y1 - y0) / cell) + 1;
+    if (static_cast<std::size_t>(gw) * static_cast<std::size_t>(gh) <= kMaxCells) break;
+    cell *= 2.0f;
+  }
+  const int cells = gw * gh;
+  std::fill(cell_start_.begin(), cell_start_.begin() + cells + 1, 0);
+  for (int t = 0; t < n; ++t) {
+    const cv::Point2f pt = train_points[static_cast<std::size_t>(t)].pt;
+    const int c = static_cast<int>((pt.y - y0) / cell) * gw + static_cast<int>((pt.x - x0) / cell);
+    cell_of_[static_cast<std::size_t>(t)] = c;
+    ++cell_start_[static_cast<std::size_t>(c) + 1];
+  }
+  for (int c = 0; c < cells; ++c) cell_start_[static_cast<std::size_t>(c) + 1] += cell_start_[static_cast<std::size_t>(c)];
+  for (int t = 0; t < n; ++t) {
+    // Filled back to front so that each cell's range ends where the prefix sum says.
+    const int c = cell_of_[static_cast<std::size_t>(t)];
+    order_[static_cast<std::size_t>(cell_start_[static_cast<std::size_t>(c)]++)] = t;
+  }
+  for (int c = cells; c > 0; --c) cell_start_[static_cast<std::size_t>(c)] = cell_start_[static_cast<std::size_t>(c) - 1];
+  cell_start_[0] = 0;
   const int nq = std::min(query.rows, static_cast<int>(predicted.size()));
   for (int q = 0; q < nq; ++q) {
     const cv::Point2f p = predicted[static_cast<std::size_t>(q)];
+    // Parked (far off), not finite, or no train point within the radius of the box: none.
+    if (!(p.x >= x0 - radius_px && p.x <= x1 + radius_px && p.y >= y0 - radius_px && p.y <= y1 + radius_px)) continue;
+    const int cx0 = std::max(0, static_cast<int>(std::floor((p.x - radius_px - x0) / cell)));
+    const int cx1 = std::min(gw - 1, static_cast<int>((p.x + radius_px - x0) / cell));
+    const int cy0 = std::max(0, static_cast<int>(std::floor((p.y - radius_px - y0) / cell)));
+    const int cy1 = std::min(gh - 1, static_cast<int>((p.y + radius_px - y0) / cell));
     const std::uint8_t* qd = query.ptr<std::uint8_t>(q);
     int best = kNone;
     int second = kNone;
     int best_t = -1;
-    auto it = std::lower_bound(by_y_.begin(), by_y_.end(), p.y - radius_px,
-                               [](const YIndex& a, float y) { return a.y < y; });
-    for (; it != by_y_.end() && it->y <= p.y + radius_px; ++it) {
-      const int t = it->index;
-      const cv::Point2f d = train_points[static_cast<std::size_t>(t)].pt - p;
-      if (d.x * d.x + d.y * d.y > r2) continue;
-      const int h = hamming(qd, train.ptr<std::uint8_t>(t));
-      if (h < best) {
-        second = best;
-        best = h;
-        best_t = t;
-      } else if (h < second) {
-        second = h;
+    for (int cy = cy0; cy <= cy1; ++cy) {
+      const int* first = order_.data() + cell_start_[static_cast<std::size_t>(cy * gw + cx0)];
+      const int* last = order_.data() + cell_start_[static_cast<std::size_t>(cy * gw + cx1) + 1];
+      for (const int* it = first; it != last; ++it) {
+        const int t = *it;
+        const cv::Point2f d = train_points[static_cast<std::size_t>(t)].pt - p;
+        if (d.x * d.x + d.y * d.y > r2) continue;
+        const int h = hamming(qd, train.ptr<std::uint8_t>(t));
+        if (h < best) {
+          second = best;
+          best = h;
+          best_t = t;
+        } else if (h < second) {
+          second = h;
+        }
       }
     }
     if (best_t < 0 || best > config.max_distance_bits) continue;

@@ -45,11 +45,12 @@ class BinaryMatcher {
  private:
   std::vector<int> best_query_of_train_;
   std::vector<int> best_distance_of_train_;
-  struct YIndex {
-    float y;
-    int index;
-  };
-  std::vector<YIndex> by_y_;  ///< guided matching: train points by row
+  /// Guided matching's index: a grid of cells about `radius` px wide over the train points'
+  /// bounding box, cell c's points are order_[cell_start_[c] .. cell_start_[c + 1]) (counting sort).
+  static constexpr std::size_t kMaxCells = 1u << 16;
+  std::vector<int> cell_start_;
+  std::vector<int> cell_of_;
+  std::vector<int> order_;
 };
 
 }  // namespace edgepose::est::planar_target
