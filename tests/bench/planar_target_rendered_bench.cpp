@@ -43,6 +43,8 @@ struct Outcome {
   int inliers = 0;
   bool ambiguous = false;  ///< status degenerate: the tilt is flagged as ambiguous
   double ambiguity = 0.0, sigma_r_deg = 0.0, reproj = 0.0;
+  bool dense = false;  ///< the photometric refinement was accepted
+  double zncc = 0.0;   ///< its template / image correlation
 };
 
 enum class Condition { sharp, blur, motion, noise, light, occlusion, colour };
@@ -200,8 +202,8 @@ struct Tally {
     if ((t > 5.0 || r > 5.0) && o.ambiguous) return;  // reported as ambiguous: not acted on
     if (t > 5.0 || r > 5.0) {
       if (std::getenv("EDGEPOSE_BENCH_VERBOSE")) {
-        std::printf("  wrong: range %.1f m, t err %.1f %%, R err %.1f deg, %d inliers, ambiguity %.2f, sigma_R %.2f deg, reproj %.2f\n",
-                    range, t, r, o.inliers, o.ambiguity, o.sigma_r_deg, o.reproj);
+        std::printf("  wrong: range %.1f m, t err %.1f %%, R err %.1f deg, %d inliers, ambiguity %.2f, sigma_R %.2f deg, reproj %.2f, dense %d zncc %.2f\n",
+                    range, t, r, o.inliers, o.ambiguity, o.sigma_r_deg, o.reproj, o.dense ? 1 : 0, o.zncc);
       }
       ++wrong;  // a pose, but a wrong one: worse than none
       return;
@@ -209,7 +211,8 @@ struct Tally {
     ++correct;
     ++correct_at[at];
     if (std::getenv("EDGEPOSE_BENCH_VERBOSE") && o.inliers > 0) {
-      std::printf("  right: range %.1f m, R err %.1f deg, ambiguity %.2f, sigma_R %.2f deg\n", range, r, o.ambiguity, o.sigma_r_deg);
+      std::printf("  right: range %.1f m, R err %.1f deg, ambiguity %.2f, sigma_R %.2f deg, dense %d zncc %.2f\n", range, r, o.ambiguity,
+                  o.sigma_r_deg, o.dense ? 1 : 0, o.zncc);
     }
     if (t <= 1.0 && r <= 1.0) {
       ++precise;
@@ -265,6 +268,8 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
         o.ambiguity = r->ambiguity_ratio;
         o.sigma_r_deg = std::sqrt(r->covariance.bottomRightCorner<3, 3>().trace()) * 180.0 / M_PI;
         o.reproj = r->reproj_px;
+        o.dense = r->dense_refined;
+        o.zncc = r->dense_zncc;
       }
       return o;
     };
@@ -275,7 +280,13 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
       {"ours fast-hessian", ours(pt::Detector::fast_hessian, pt::Deblur::off)},
       {"ours fast-hessian + RL", ours(pt::Detector::fast_hessian, pt::Deblur::richardson_lucy)},
       {"ours fast-hessian + Wiener", ours(pt::Detector::fast_hessian, pt::Deblur::wiener)},
+      {"ours orb + RL", ours(pt::Detector::orb, pt::Deblur::richardson_lucy)},
+      {"ours orb + Wiener", ours(pt::Detector::orb, pt::Deblur::wiener)},
   };
+  // EDGEPOSE_BENCH_METHOD=text: only the methods whose label contains it (e.g. "ours orb").
+  if (const char* keep = std::getenv("EDGEPOSE_BENCH_METHOD")) {
+    std::erase_if(methods, [&](const Method& m) { return std::string(m.label).find(keep) == std::string::npos; });
+  }
   std::printf("%zu poses per condition (0.5-4 m, tilt 0-60 deg); correct: t <= 5 %% and R <= 5 deg;"
               " precise: <= 1 %% and <= 1 deg; wrong: status ok but outside 5 %% / 5 deg; ambig: status degenerate (tilt ambiguous)\n", poses.size());
   std::printf("%-18s %-28s %8s %8s %6s %6s %9s %9s %7s\n", "condition", "method", "correct", "precise", "wrong", "ambig", "med t %",
@@ -295,10 +306,10 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
         const Outcome o = methods[m].run(img);
         tallies[m].ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
         tallies[m].add(truth, o);
-        if (m == 2) by_pose += tallies[m].correct > before ? '+' : tallies[m].wrong > wrong_before ? 'X' : '.';
+        if (m == 0) by_pose += tallies[m].correct > before ? '+' : tallies[m].wrong > wrong_before ? 'X' : '.';
       }
     }
-    if (std::getenv("EDGEPOSE_BENCH_VERBOSE")) std::printf("fast-hessian per pose (range-major, 8 per range): %s\n", by_pose.c_str());
+    if (std::getenv("EDGEPOSE_BENCH_VERBOSE")) std::printf("%s per pose (range-major, 8 per range): %s\n", methods.empty() ? "" : methods[0].label, by_pose.c_str());
     for (std::size_t m = 0; m < methods.size(); ++m) {
       const Tally& t = tallies[m];
       std::printf("%-18s %-28s %7.0f%% %7.0f%% %6d %6d %9.2f %9.2f %7.1f\n", name(cond), methods[m].label, 100.0 * t.correct / t.n,
@@ -320,8 +331,9 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
   if (only && std::string(only) != name(Condition::colour)) return;
   const cv::Mat colour = edgepose::test::equal_grey_target(7);
   PlainOpenCv plain_colour(colour);
-  auto colour_run = [&](pt::ColourModel model) -> std::function<Outcome(const cv::Mat&)> {
+  auto colour_run = [&](pt::ColourModel model, pt::Detector det) -> std::function<Outcome(const cv::Mat&)> {
     pt::PlanarTargetLocator::Config c;
+    c.detector = det;
     c.tracking = false;
     c.preprocess.colour = model;
     apply_env(c);
@@ -341,8 +353,10 @@ TEST(PlanarTargetRenderedBench, SuccessAndErrorsByCondition) {
   };
   std::vector<Method> colour_methods = {
       {"plain OpenCV ORB+RANSAC", [&](const cv::Mat& img) { return plain_colour(img); }},
-      {"ours fast-hessian grey", colour_run(pt::ColourModel::grey)},
-      {"ours fast-hessian invariant", colour_run(pt::ColourModel::geusebroek_e)},
+      {"ours fast-hessian grey", colour_run(pt::ColourModel::grey, pt::Detector::fast_hessian)},
+      {"ours fast-hessian invariant", colour_run(pt::ColourModel::geusebroek_e, pt::Detector::fast_hessian)},
+      {"ours orb grey", colour_run(pt::ColourModel::grey, pt::Detector::orb)},
+      {"ours orb invariant", colour_run(pt::ColourModel::geusebroek_e, pt::Detector::orb)},
   };
   std::vector<Tally> tallies(colour_methods.size());
   cv::RNG rng(7);

@@ -25,7 +25,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: edgepose target locate --template T.png --target-size-m W H --camera K.yaml IMAGE...\n"
-    "                              [--detector fast-hessian|orb] [--colour grey|invariant]\n"
+    "                              [--detector orb|fast-hessian] [--colour grey|invariant]\n"
     "                              [--deblur off|rl|wiener] [--no-tracking] [--no-dense] [--json]\n\n"
     "Finds the template (a flat textured target of W x H metres, the template's full extent) in each\n"
     "image and prints its pose. K.yaml is OpenCV FileStorage YAML (camera_matrix,\n"
@@ -56,7 +56,7 @@ struct LocateArgs {
   double width_m = 0.0;
   double height_m = 0.0;
   std::string camera_path;
-  std::string detector = "fast-hessian";
+  std::string detector = "orb";
   std::string colour = "grey";
   std::string deblur = "off";
   bool json = false;

@@ -751,6 +751,11 @@ core::Result<PlanarTargetLocator::Result> PlanarTargetLocator::locate_impl(const
         last_H_ = dense.H_image_template;  // a better prediction for the next frame
       }
     }
+    if (!out.dense_refined && out.ambiguity_ratio < config_.min_ambiguity_ratio_unrefined) {
+      // Keypoints alone, and the photometric check did not confirm them: the tilt is flagged.
+      out.status = core::PoseStatus::degenerate;
+      out.degenerate_axes = (1u << 3) | (1u << 4);
+    }
   }
   return out;
 }

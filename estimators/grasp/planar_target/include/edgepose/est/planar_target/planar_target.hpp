@@ -51,7 +51,7 @@ struct PreprocessConfig {
 class PlanarTargetLocator {
  public:
   struct Config {
-    Detector detector = Detector::fast_hessian;
+    Detector detector = Detector::orb;      ///< orb: 98 % precise on the rendered sharp set (fast-hessian 88 %)
     PreprocessConfig preprocess;
     FastHessianConfig fast_hessian;        ///< image side; the template uses the same settings
     int orb_features = 1000;               ///< Detector::orb: per image and per template
@@ -90,6 +90,11 @@ class PlanarTargetLocator {
     /// ambiguous (a small or far target), status degenerate with rx, ry flagged. Measured on the
     /// rendered benchmark: every pose off by > 5 deg had a ratio < 1.22; 9 % of good ones too.
     double min_ambiguity_ratio = 1.25;
+    /// The same test when the photometric refinement is enabled but does not accept (it did not
+    /// confirm the keypoint homography): a stronger margin is needed. Measured (rendered bench,
+    /// motion 9 px, orb): a 3 m, 60 deg view took the mirrored IPPE branch (129 deg off) at a
+    /// ratio of 1.41 with the refinement refused; the correct unrefined poses had 1.33-1.44.
+    double min_ambiguity_ratio_unrefined = 1.5;
     /// Rotation 1-sigma (largest axis of the covariance) above this: tilt not usable, status
     /// degenerate as above. A near-frontal target of ~150 px can converge to one wrong minimum
     /// (11 deg off, sigma 2 deg, measured) that the ambiguity test cannot see; with one match
