@@ -14,7 +14,8 @@ constexpr std::size_t kMinCorrespondences = 50;
 // More rotation than this between prediction and result in one sweep is a failed registration.
 constexpr double kMaxRotationJumpRad = 0.2;
 // A measured motion that moves the sweep's end by more than this from the predicted one is
-// deskewed again (2 cm, 0.1 deg per sweep; 1 cm / 0.05 deg cost 4 % more time for no accuracy).
+// deskewed again (2 cm, 0.1 deg per sweep; 1 cm / 0.05 deg took 4 % more time for features
+// 0.034 % instead of 0.036 % and the same 0.097 % on the mixed roadway).
 constexpr double kRedeskewM = 0.02;
 constexpr double kRedeskewRad = 0.1 * 3.14159265358979323846 / 180.0;
 
