@@ -418,7 +418,10 @@ TEST_F(AravisFrameSourceTest, BlockIdsWrapWithoutFalseDrops) {
     ASSERT_TRUE(f) << i << ": " << f.error().message();
     ASSERT_TRUE(source.release(*f));
   }
-  EXPECT_EQ(source.stats().dropped, source.aravis_stats().underruns) << "only frames Aravis had no buffer for";
+  // Every drop is a frame Aravis had no buffer for; a false drop at the wrap would exceed them.
+  // Not equal: an underrun after the last frame delivered leaves no gap yet (5 against 1 once
+  // under qemu on a loaded machine).
+  EXPECT_LE(source.stats().dropped, source.aravis_stats().underruns) << "only frames Aravis had no buffer for";
   EXPECT_EQ(source.aravis_stats().block_id_resyncs, 0U) << "the wrap is not a camera restart";
 }
 
