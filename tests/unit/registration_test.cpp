@@ -90,6 +90,30 @@ TEST(VoxelMap, NearestIsTheTrueNearestWithinRange) {
   EXPECT_EQ(map.voxel_count(), 0U);
 }
 
+TEST(VoxelMap, APointBesideAKeptOneIsNotAddedUnlessItWasMeasuredNearer) {
+  VoxelMap::Config config{1.0, 3, 100};
+  config.min_spacing_m = 0.15;
+  VoxelMap map(config, 100);
+  const std::vector<Eigen::Vector3d> first{{0.2, 0.2, 0.2}};
+  map.add(first, {}, std::vector<float>{20.0f});
+  // The same place seen again by the next sweep adds nothing; 0.2 m away it is new surface.
+  const Eigen::Vector3d beside(0.3, 0.2, 0.2), apart(0.6, 0.2, 0.2);
+  EXPECT_FALSE(map.accepts(beside, 20.0f));
+  EXPECT_TRUE(map.accepts(apart, 20.0f));
+  map.add(std::vector<Eigen::Vector3d>{beside, apart}, {}, std::vector<float>{20.0f, 20.0f});
+  EXPECT_EQ(map.point_count(), 2U);
+  map.add(std::vector<Eigen::Vector3d>{{0.9, 0.9, 0.9}}, {}, std::vector<float>{20.0f});
+  ASSERT_EQ(map.point_count(), 3U);  // full
+  // A full voxel still trades its farthest-measured point for one measured at under half the
+  // range, even beside a kept point: the nearer measurement is the better one.
+  EXPECT_FALSE(map.accepts(beside, 15.0f));
+  EXPECT_TRUE(map.accepts(beside, 5.0f));
+  map.add(std::vector<Eigen::Vector3d>{beside}, {}, std::vector<float>{5.0f});
+  VoxelMap::Neighbour nn;
+  ASSERT_TRUE(map.nearest(beside, 0.01, nn));
+  EXPECT_EQ(map.point_count(), 3U);
+}
+
 Eigen::Matrix4d read_matrix(const std::string& path) {
   std::ifstream in(path);
   Eigen::Matrix4d m;

@@ -27,7 +27,7 @@ LidarOdometry::LidarOdometry(const Config& config, const Capacity& capacity)
       capacity_(capacity),
       grid_(capacity.max_points),
       normals_(config.normals, capacity.max_points),
-      map_({config.voxel_m, config.max_points_per_voxel, config.map_radius_m, config.normal_radius_m}, capacity.max_map_voxels),
+      map_({config.voxel_m, config.max_points_per_voxel, config.map_radius_m, config.normal_radius_m, config.map_spacing_m}, capacity.max_map_voxels),
       threshold_({config.threshold.initial_threshold_m, config.threshold.min_motion_m, config.max_range_m,
                   config.threshold.max_threshold_m}) {
   reserve_all(ws_.sample_raw, capacity.max_points);

@@ -26,7 +26,7 @@ bool plane_normal(const Eigen::Matrix3d& cov, Eigen::Vector3d& normal) noexcept 
 
 ScanNormals::ScanNormals(const Config& config, std::size_t max_points)
     : config_(config),
-      cell_m_(config.max_radius_m / 2.0),  // a +-2 cell search covers the largest radius
+      cell_m_(config.max_radius_m),  // a +-1 cell search covers the largest radius: at most 27 lookups
       index_(max_points),
       cell_of_point_(max_points),
       cell_start_(max_points + 1),

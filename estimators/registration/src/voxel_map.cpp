@@ -55,7 +55,7 @@ std::size_t VoxelMap::add(std::span<const Eigen::Vector3d> points, std::span<con
     Record& r = records_[static_cast<std::size_t>(slot)];
     const std::size_t base = static_cast<std::size_t>(slot) * per_voxel;
     const float range = ranges.empty() ? 0.0f : ranges[i];
-    const int at = slot_for(r, base, range);
+    const int at = slot_for(r, base, p, range);
     if (at < 0) continue;
     if (at == r.count) ++r.count;
     points_[base + static_cast<std::size_t>(at)] = p;
@@ -69,8 +69,14 @@ std::size_t VoxelMap::add(std::span<const Eigen::Vector3d> points, std::span<con
   return dropped;
 }
 
-int VoxelMap::slot_for(const Record& r, std::size_t base, float range) const noexcept {
-  if (r.count < config_.max_points_per_voxel) return r.count;
+int VoxelMap::slot_for(const Record& r, std::size_t base, const Eigen::Vector3d& q, float range) const noexcept {
+  if (r.count < config_.max_points_per_voxel) {
+    const double spacing_sq = config_.min_spacing_m * config_.min_spacing_m;
+    for (int i = 0; i < r.count; ++i) {
+      if ((points_[base + static_cast<std::size_t>(i)] - q).squaredNorm() < spacing_sq) return -1;
+    }
+    return r.count;
+  }
   return range < 0.5f * ranges_[base + static_cast<std::size_t>(r.farthest)] ? r.farthest : -1;
 }
 
@@ -78,7 +84,7 @@ bool VoxelMap::accepts(const Eigen::Vector3d& q, float range) const noexcept {
   const std::int32_t slot = index_.find(voxel_of(q, inv_voxel_));
   if (slot == VoxelHashIndex::kNone) return records_used_ < max_voxels_;
   const auto s = static_cast<std::size_t>(slot);
-  return slot_for(records_[s], s * static_cast<std::size_t>(config_.max_points_per_voxel), range) >= 0;
+  return slot_for(records_[s], s * static_cast<std::size_t>(config_.max_points_per_voxel), q, range) >= 0;
 }
 
 void VoxelMap::evict_far_from(const Eigen::Vector3d& center) noexcept {

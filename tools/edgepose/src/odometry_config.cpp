@@ -53,6 +53,7 @@ void parse(const YAML::Node& root, est::LidarOdometry::Config& c) {
   c.map_sample_m = f.number("map_sample_m", 0.005, 100, c.map_sample_m);
   c.scan_sample_m = f.number("scan_sample_m", 0.005, 100, c.scan_sample_m);
   c.map_radius_m = f.number("map_radius_m", 1, 10000, c.map_radius_m);
+  c.map_spacing_m = f.number("map_spacing_m", 0, 100, c.map_spacing_m);
   c.outlier_radius_m = f.number("outlier_radius_m", 0, 10, c.outlier_radius_m);
   c.outlier_min_neighbours = static_cast<int>(f.count("outlier_min_neighbours", 0, 1000, static_cast<std::size_t>(c.outlier_min_neighbours)));
   c.deskew = f.boolean("deskew", c.deskew);

@@ -40,6 +40,7 @@ class LidarOdometry {
     double voxel_m = 0.5;
     int max_points_per_voxel = 25;
     double normal_radius_m = 0.0;  ///< NDT cells' fit radius (0: voxel_m)
+    double map_spacing_m = 0.15;   ///< map points closer than this to a kept one are not added
     ScanNormals::Config normals;   ///< each map point's normal, from its own sweep
     /// With an external Prior, directions whose constraint scores below this keep the prior
     /// (icp.degeneracy_threshold applies without one: a constant-velocity guess is worth less

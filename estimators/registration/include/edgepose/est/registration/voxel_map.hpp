@@ -20,6 +20,9 @@ class VoxelMap {
     int max_points_per_voxel = 20;    ///< later points in a full voxel are ignored
     double max_distance_m = 60.0;     ///< voxels farther than this from the sensor are evicted
     double normal_radius_m = 0.0;     ///< neighbourhood of a voxel's plane fit; 0: one voxel size
+    /// A point closer than this to one its voxel holds adds nothing (the same place seen again
+    /// by the next sweep) and is not stored, unless it replaces a far-measured one; 0: off.
+    double min_spacing_m = 0.0;
   };
   /// Room for `max_voxels` voxels. Allocates once.
   VoxelMap(const Config& config, std::size_t max_voxels);
@@ -82,8 +85,9 @@ class VoxelMap {
   /// Fills `out` with point i of voxel record `slot` (kNone: nothing found, false).
   bool finish(std::int32_t slot, int i, double distance_sq, Neighbour& out) const noexcept;
   /// Where a point measured at `range` goes in voxel record `r`: a free slot, the farthest
-  /// point's slot when this one was measured at under half its range, or -1 (ignored).
-  int slot_for(const Record& r, std::size_t base, float range) const noexcept;
+  /// point's slot when this one was measured at under half its range, or -1 (ignored; also
+  /// for a free slot when q is within min_spacing_m of a point the voxel holds).
+  int slot_for(const Record& r, std::size_t base, const Eigen::Vector3d& q, float range) const noexcept;
   /// Sums about `origin` of the points within radius_m of it, in the 3x3x3 voxels around `key`.
   struct Moments {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
