@@ -14,10 +14,12 @@ constexpr std::size_t kMinCorrespondences = 50;
 // More rotation than this between prediction and result in one sweep is a failed registration.
 constexpr double kMaxRotationJumpRad = 0.2;
 // A measured motion that moves the sweep's end by more than this from the predicted one is
-// deskewed again (2 cm, 0.1 deg per sweep; 1 cm / 0.05 deg took 4 % more time for features
-// 0.034 % instead of 0.036 % and the same 0.097 % on the mixed roadway).
-constexpr double kRedeskewM = 0.02;
-constexpr double kRedeskewRad = 0.1 * 3.14159265358979323846 / 180.0;
+// deskewed again (3 cm, 0.15 deg per sweep). Each second registration also lets the estimate
+// creep along weakly constrained directions: 2 cm / 0.1 deg took 8 % more work and scored
+// 0.127 / 0.106 % on two mixed roadways, 3 cm 0.073 / 0.064 %, 8 cm 0.183 / 0.154 % (the
+// deskew then lags the motion); docs/lidar-odometry.md.
+constexpr double kRedeskewM = 0.03;
+constexpr double kRedeskewRad = 0.15 * 3.14159265358979323846 / 180.0;
 
 void reserve_all(std::vector<Eigen::Vector3d>& v, std::size_t n) { v.reserve(n); }
 }  // namespace
