@@ -71,6 +71,7 @@ std::size_t VoxelMap::add(std::span<const Eigen::Vector3d> points, std::span<con
 
 int VoxelMap::slot_for(const Record& r, std::size_t base, const Eigen::Vector3d& q, float range) const noexcept {
   if (r.count < config_.max_points_per_voxel) {
+    if (config_.min_spacing_m <= 0) return r.count;  // spacing off: no scan
     const double spacing_sq = config_.min_spacing_m * config_.min_spacing_m;
     for (int i = 0; i < r.count; ++i) {
       if ((points_[base + static_cast<std::size_t>(i)] - q).squaredNorm() < spacing_sq) return -1;
