@@ -14,9 +14,15 @@ endfunction()
 
 edgepose_estimator(scan_centroid scan_centroid SOURCES scan_centroid.cpp)
 edgepose_estimator(registration registration
-  SOURCES se3.cpp voxel_hash_index.cpp voxel_grid.cpp scan_normals.cpp voxel_map.cpp robust_kernel.cpp degeneracy.cpp icp.cpp)
+  SOURCES se3.cpp voxel_hash_index.cpp voxel_grid.cpp scan_normals.cpp voxel_map.cpp robust_kernel.cpp degeneracy.cpp
+          iteration_cycle.cpp icp.cpp)
 edgepose_estimator(lidar_odometry lidar_odometry
   SOURCES adaptive_threshold.cpp deskew.cpp lidar_odometry.cpp DEPS edgepose::est_registration)
+# The per-sweep hot path (nearest neighbours, normals, Gauss-Newton sums) at -O3, where GCC
+# inlines Eigen's fixed-size products that -O2 leaves as calls (docs/lidar-odometry.md, Speed).
+foreach(hot edgepose_est_registration edgepose_est_lidar_odometry)
+  target_compile_options(${hot} PRIVATE $<$<CONFIG:RelWithDebInfo,Release>:-O3>)
+endforeach()
 # Bin picking (issue 5): OLS with stepwise AIC selection and the on-board linear pose model.
 find_package(nlohmann_json 3 REQUIRED)  # the model file; Debian nlohmann-json3-dev
 edgepose_estimator(bin_picking bin_picking

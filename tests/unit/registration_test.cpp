@@ -8,6 +8,7 @@
 #include <random>
 
 #include "edgepose/est/registration/icp.hpp"
+#include "edgepose/est/registration/iteration_cycle.hpp"
 #include "edgepose/est/registration/scan_normals.hpp"
 #include "edgepose/est/registration/se3.hpp"
 #include "edgepose/est/registration/voxel_grid.hpp"
@@ -48,6 +49,49 @@ TEST(VoxelHashIndex, FindsWhatItStoredAndClearsInConstantTime) {
   index.clear();
   EXPECT_EQ(index.size(), 0U);
   EXPECT_EQ(index.find(VoxelKey(42, -42, 294)), VoxelHashIndex::kNone);
+}
+
+TEST(VoxelHashIndex, ASizedClearHoldsAtMostWhatItExpects) {
+  VoxelHashIndex index(1000);
+  for (int i = 0; i < 500; ++i) ASSERT_TRUE(index.insert(VoxelKey(i, 2 * i, -i), i));
+  index.clear(10);  // probes 32 entries of the 2048-entry table
+  EXPECT_EQ(index.limit(), 10U);
+  EXPECT_EQ(index.find(VoxelKey(3, 6, -3)), VoxelHashIndex::kNone) << "the earlier entries are gone";
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(index.insert(VoxelKey(-i, i, 5), i));
+  EXPECT_FALSE(index.insert(VoxelKey(99, 0, 0), 10)) << "past the limit the caller is told, as when full";
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(index.find(VoxelKey(-i, i, 5)), i);
+  index.clear();  // the whole table again: nothing of the small round is seen
+  EXPECT_EQ(index.limit(), 1000U);
+  EXPECT_EQ(index.find(VoxelKey(-3, 3, 5)), VoxelHashIndex::kNone);
+  for (int i = 0; i < 1000; ++i) ASSERT_TRUE(index.insert(VoxelKey(i, 0, 1), i));
+}
+
+TEST(IterationCycle, SeesTheEstimateComeBackAndStopsAtTheCyclesMean) {
+  const Eigen::Isometry3d start = se3_exp((Vector6d() << 10, -4, 1, 0.1, 0.2, 1.5).finished());
+  Vector6d a = Vector6d::Zero(), b = Vector6d::Zero();
+  a << 2e-3, 0, 0, 0, 1e-4, 0;
+  b << -1e-3, 1e-3, 0, 0, 2e-4, 0;
+  // Converging steps never come back, nor do steps that turn back without closing.
+  IterationCycle converging(start, 1e-9);
+  Eigen::Isometry3d T = start;
+  Vector6d step = a;
+  for (int k = 0; k < 6; ++k, step *= 0.5) EXPECT_EQ(converging.add(T = se3_exp(step) * T), 0) << k;
+  EXPECT_EQ(converging.add(T = se3_exp(-0.5 * a) * T), 0);
+  // Round a triangle: a, b, then back to the start exactly.
+  IterationCycle round(start, 1e-9);
+  const Eigen::Isometry3d p1 = se3_exp(a) * start, p2 = se3_exp(b) * p1;
+  EXPECT_EQ(round.add(p1), 0);
+  EXPECT_EQ(round.add(p2), 0);
+  EXPECT_EQ(round.add(start), 3);
+  // The mean of start, p1 and p2: a third of the way to p1 + p2's offsets, to first order.
+  const Vector6d to_mean = se3_log(round.mean(3) * start.inverse());
+  EXPECT_LT((to_mean - (2 * a + b) / 3).norm(), 1e-5);
+  // A two-pose flip is seen as soon as the step is undone; a near miss is not a cycle.
+  IterationCycle flip(start, 1e-9);
+  EXPECT_EQ(flip.add(p1), 0);
+  EXPECT_EQ(flip.add(se3_exp(Vector6d::Constant(1e-7)) * start), 0);
+  EXPECT_EQ(flip.add(p1), 2);
+  EXPECT_LT(se3_log(flip.mean(2) * (se3_exp(0.5 * a) * start).inverse()).norm(), 1e-6);
 }
 
 TEST(VoxelGrid, KeepsOnePointPerVoxelAndDropsIsolatedOnes) {

@@ -4,12 +4,16 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "edgepose/est/registration/iteration_cycle.hpp"
+
 namespace edgepose::est {
 
 namespace {
 
 // GICP's covariance across a surface relative to along it (Segal et al. use 0.001).
 constexpr double kGicpFlatness = 1e-3;
+// Poses this close are the same: the correspondences repeat, and so will the steps.
+constexpr double kSamePose = 1e-9;
 
 struct Accumulator {
   Matrix6d H = Matrix6d::Zero();
@@ -37,13 +41,11 @@ struct Accumulator {
     J.tail<3>() = p.cross(normal);
     return J;
   }
-  void add_plane(const Eigen::Vector3d& p, const Eigen::Vector3d& normal, double r, double w) {
-    const Vector6d J = plane_jacobian(p, normal);
+  void add_plane(const Vector6d& J, double r, double w) {
     H.noalias() += w * J * J.transpose();
     b.noalias() += w * r * J;
   }
-  void add_constraint(const Eigen::Vector3d& p, const Eigen::Vector3d& normal) {
-    const Vector6d J = plane_jacobian(p, normal);
+  void add_constraint(const Vector6d& J) {
     constraint.noalias() += J * J.transpose();
     ++constraint_n;
   }
@@ -66,7 +68,7 @@ void accumulate(std::span<const Eigen::Vector3d> source, std::span<const Eigen::
       // Magnusson's score exp(-m / 2) as the IRLS weight of a Mahalanobis residual.
       const double w = std::exp(-0.5 * m);
       acc.add_point(p, r, w * s.information);
-      if (s.planar) acc.add_constraint(p, s.normal);
+      if (s.planar) acc.add_constraint(Accumulator::plane_jacobian(p, s.normal));
       acc.sum_sq += r.squaredNorm();
       ++acc.n;
       continue;
@@ -77,7 +79,8 @@ void accumulate(std::span<const Eigen::Vector3d> source, std::span<const Eigen::
     if (has_normal && !source_normals.empty() && !source_normals[i].isZero(0)) {
       has_normal = std::abs(nn.normal.dot(T.linear() * source_normals[i].cast<double>())) >= config.normal_agreement_cos;
     }
-    if (has_normal) acc.add_constraint(p, nn.normal);
+    const Vector6d J = Accumulator::plane_jacobian(p, nn.normal);  // of the constraint and point-to-plane
+    if (has_normal) acc.add_constraint(J);
     if (config.method == IcpMethod::gicp) {
       // Plane-to-plane GICP: each point's covariance is flat along its normal, C = I - (1 - eps) n n^T
       // (Segal, Haehnel, Thrun, RSS 2009, Sec. III-B); a point without a normal is isotropic.
@@ -99,7 +102,7 @@ void accumulate(std::span<const Eigen::Vector3d> source, std::span<const Eigen::
       // pattern, which moves with the sensor, pull the estimate towards zero motion along a wall.
       if (!has_normal) continue;
       const double r = nn.normal.dot(d);
-      acc.add_plane(p, nn.normal, r, robust_weight(config.kernel, std::abs(r), scale));
+      acc.add_plane(J, r, robust_weight(config.kernel, std::abs(r), scale));
       acc.sum_sq += r * r;
       ++acc.n;
       continue;
@@ -135,6 +138,7 @@ IcpResult align(std::span<const Eigen::Vector3d> source, const VoxelMap& map, co
                 std::span<const Eigen::Vector3f> source_normals) noexcept {
   IcpResult result;
   result.T_map_source = initial;
+  IterationCycle cycle(initial, kSamePose);
   for (int it = 0; it < config.max_iterations; ++it) {
     Accumulator acc;
     accumulate(source, source_normals, map, result.T_map_source, max_correspondence_m, kernel_scale, config, acc);
@@ -153,6 +157,11 @@ IcpResult align(std::span<const Eigen::Vector3d> source, const VoxelMap& map, co
     }
     result.T_map_source = se3_exp(step) * result.T_map_source;
     if (step.norm() < config.convergence_step) {
+      result.converged = true;
+      break;
+    }
+    if (const int period = cycle.add(result.T_map_source); period > 0) {
+      result.T_map_source = cycle.mean(period);  // it would go round again
       result.converged = true;
       break;
     }

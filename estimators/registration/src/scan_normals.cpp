@@ -43,7 +43,7 @@ void ScanNormals::compute(std::span<const Eigen::Vector3d> points, std::vector<E
 
 void ScanNormals::index(std::span<const Eigen::Vector3d> points) noexcept {
   points_ = points.first(std::min(points.size(), sorted_.size()));  // beyond capacity: no normal
-  index_.clear();
+  index_.clear(points_.size());  // at most one cell per point
   const double inv = 1.0 / cell_m_;
   std::size_t cells = 0;
   for (std::size_t i = 0; i < points_.size(); ++i) {

@@ -11,7 +11,7 @@ VoxelGrid::Counts VoxelGrid::select(std::span<const Eigen::Vector3d> in, double 
                                     std::vector<std::int32_t>& kept) noexcept {
   Counts counts;
   kept.clear();
-  index_.clear();
+  index_.clear(in.size());  // at most one voxel per point
   const double inv = 1.0 / voxel_m;
   for (std::size_t i = 0; i < in.size(); ++i) {
     const VoxelKey key = voxel_of(in[i], inv);
@@ -41,7 +41,7 @@ VoxelGrid::Counts VoxelGrid::downsample(std::span<const Eigen::Vector3d> in, dou
 
 std::size_t VoxelGrid::keep_connected(std::span<const Eigen::Vector3d> points, double radius_m, int min_neighbours,
                                       std::vector<std::int32_t>& kept) noexcept {
-  index_.clear();
+  index_.clear(points.size());
   const double inv = 1.0 / radius_m;
   std::size_t voxels = 0;
   for (const Eigen::Vector3d& p : points) {

@@ -26,15 +26,21 @@ class VoxelHashIndex {
   /// Allocates; the only allocating call.
   explicit VoxelHashIndex(std::size_t max_entries);
 
-  /// Forgets every entry in O(1).
-  void clear() noexcept;
+  /// Forgets every entry in O(1). With `max_expected`, the index holds at most that many
+  /// entries until the next clear() and probes only the first 2x of its table (rounded up to a
+  /// power of two): a sweep of 12k points then hashes into 0.6 MB, which stays in cache, not
+  /// into the 5 MB sized for the largest sweep.
+  void clear(std::size_t max_expected) noexcept;
+  void clear() noexcept { clear(max_entries_); }
   /// The slot stored for `key`, or kNone.
   std::int32_t find(const VoxelKey& key) const noexcept;
   /// Stores `slot` for a new key. Returns false when the key exists already or the index is
-  /// full (max_entries reached): the caller counts the drop.
+  /// full (limit() reached): the caller counts the drop.
   bool insert(const VoxelKey& key, std::int32_t slot) noexcept;
   std::size_t size() const noexcept { return size_; }
   std::size_t max_entries() const noexcept { return max_entries_; }
+  /// What insert() accepts until the next clear(): min(max_entries, max_expected).
+  std::size_t limit() const noexcept { return limit_; }
 
  private:
   // Teschner et al. 2003 spatial hash: xor of coordinates times large primes.
@@ -52,6 +58,7 @@ class VoxelHashIndex {
   std::vector<Entry> table_;
   std::size_t mask_ = 0;
   std::size_t max_entries_ = 0;
+  std::size_t limit_ = 0;
   std::size_t size_ = 0;
   std::uint32_t generation_ = 1;
 };
