@@ -283,8 +283,9 @@ TEST(Icp, FeaturesAlongTheCorridorRemoveTheDegeneracy) {
   EXPECT_EQ(r.degeneracy.degenerate_count, 0);
 #if defined(__aarch64__)
   // Known defect (issue 3, docs/lidar-odometry.md): the aarch64 build settles 4.2 cm off here
-  // where x86-64 reaches 1 mm, the along-axis minimum being shallow with per-point normals.
-  // Reported as a skip with the number, not passed.
+  // where x86-64 reaches 1 mm. The sweep's rings lie on the map's 5 cm grid, so every 5 cm
+  // shift matches them again; the arches alone do not pull the estimate in (with the rings
+  // half a spacing off it ends 2.7 cm off on x86-64 too). Reported as a skip with the number.
   if (err_m >= 0.01) GTEST_SKIP() << "known aarch64 defect: " << err_m << " m from the truth (x86-64: 0.001 m)";
 #endif
   EXPECT_LT(err_m, 0.01);
