@@ -79,7 +79,8 @@ void accumulate(std::span<const Eigen::Vector3d> source, std::span<const Eigen::
     if (has_normal && !source_normals.empty() && !source_normals[i].isZero(0)) {
       has_normal = std::abs(nn.normal.dot(T.linear() * source_normals[i].cast<double>())) >= config.normal_agreement_cos;
     }
-    const Vector6d J = Accumulator::plane_jacobian(p, nn.normal);  // of the constraint and point-to-plane
+    // Of the constraint and of point-to-plane, both only where the map point has a normal.
+    const Vector6d J = has_normal ? Accumulator::plane_jacobian(p, nn.normal) : Vector6d::Zero();
     if (has_normal) acc.add_constraint(J);
     if (config.method == IcpMethod::gicp) {
       // Plane-to-plane GICP: each point's covariance is flat along its normal, C = I - (1 - eps) n n^T
