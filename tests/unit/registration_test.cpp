@@ -9,6 +9,7 @@
 
 #include "edgepose/est/registration/icp.hpp"
 #include "edgepose/est/registration/iteration_cycle.hpp"
+#include "edgepose/est/registration/nearest_cache.hpp"
 #include "edgepose/est/registration/scan_normals.hpp"
 #include "edgepose/est/registration/se3.hpp"
 #include "edgepose/est/registration/voxel_grid.hpp"
@@ -132,6 +133,63 @@ TEST(VoxelMap, NearestIsTheTrueNearestWithinRange) {
   }
   map.evict_far_from(Eigen::Vector3d(1000, 0, 0));
   EXPECT_EQ(map.voxel_count(), 0U);
+}
+
+TEST(VoxelMap, NoOtherPointIsNearerThanTheSearchsBound) {
+  VoxelMap map({0.5, 20, 100}, 10000);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-2, 2);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 2000; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  map.add(pts);
+  int found = 0;
+  for (int q = 0; q < 300; ++q) {
+    const Eigen::Vector3d query(u(rng), u(rng), u(rng));
+    VoxelMap::Neighbour nn;
+    const bool hit = map.nearest(query, 0.3, nn);
+    found += hit ? 1 : 0;
+    EXPECT_GT(nn.others_beyond_sq, hit ? 0.0 : 0.09 - 1e-12);
+    // Within the 3x3x3 voxels searched, every point but the one found lies beyond the bound.
+    const VoxelKey home = voxel_of(query, 2.0);
+    for (const Eigen::Vector3d& p : pts) {
+      if ((voxel_of(p, 2.0) - home).cwiseAbs().maxCoeff() > 1 || (hit && p == nn.point)) continue;
+      EXPECT_GE((p - query).squaredNorm(), nn.others_beyond_sq) << q;
+    }
+  }
+  EXPECT_GT(found, 100);
+}
+
+TEST(NearestCache, AnswersAsAFreshSearchWouldAndReusesMostSearches) {
+  VoxelMap map({0.5, 20, 100}, 10000);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-3, 3);
+  std::vector<Eigen::Vector3d> pts, queries;
+  for (int i = 0; i < 3000; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  for (int i = 0; i < 400; ++i) queries.emplace_back(u(rng), u(rng), u(rng));
+  map.add(pts);
+  NearestCache cache(300);  // fewer than the queries: the rest are searched every time
+  // Steps that shrink as Gauss-Newton's do: the first moves points by centimetres.
+  std::normal_distribution<double> step(0, 1);
+  cache.begin(map, 0.4);
+  for (int it = 0; it < 8; ++it) {
+    const double size = 0.02 * std::pow(0.3, it);
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      queries[i] += size * Eigen::Vector3d(step(rng), step(rng), step(rng));
+      VoxelMap::Neighbour cached, fresh;
+      const bool hit = cache.nearest(i, queries[i], cached);
+      ASSERT_EQ(hit, map.nearest(queries[i], 0.4, fresh)) << it << " " << i;
+      if (!hit) continue;
+      EXPECT_EQ(cached.point, fresh.point);
+      EXPECT_EQ(cached.distance_sq, fresh.distance_sq);
+    }
+  }
+  EXPECT_EQ(cache.reuses() + cache.searches(), 8 * 300U);
+  EXPECT_GT(cache.reuses(), 5 * 300U);  // all but the first iterations' searches, nearly
+  // A new registration forgets them: the map may have changed.
+  cache.begin(map, 0.4);
+  VoxelMap::Neighbour nn;
+  cache.nearest(0, queries[0], nn);
+  EXPECT_EQ(cache.searches(), 1U);
 }
 
 TEST(VoxelMap, APointBesideAKeptOneIsNotAddedUnlessItWasMeasuredNearer) {

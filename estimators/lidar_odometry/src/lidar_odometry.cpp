@@ -29,6 +29,7 @@ LidarOdometry::LidarOdometry(const Config& config, const Capacity& capacity)
       capacity_(capacity),
       grid_(capacity.max_points),
       normals_(config.normals, capacity.max_points),
+      nearest_(capacity.max_points),
       map_({config.voxel_m, config.max_points_per_voxel, config.map_radius_m, config.normal_radius_m, config.map_spacing_m}, capacity.max_map_voxels),
       threshold_({config.threshold.initial_threshold_m, config.threshold.min_motion_m, config.max_range_m,
                   config.threshold.max_threshold_m}) {
@@ -109,12 +110,15 @@ std::size_t LidarOdometry::prepare(std::span<const Eigen::Vector3d> points, std:
   }
   ws_.map_points.assign(ws_.sample_raw.begin(), ws_.sample_raw.end());  // within capacity: no allocation
   if (config_.deskew) deskew(ws_.map_points, ws_.sample_times, twist_per_s);
-  // Normals in the sensor frame from the fine sample, fitted only where needed: the coarse
-  // sample's here, the map's in add_to_map() for the ~10 % of points the map takes.
+  // Normals in the sensor frame from the fine sample, fitted only where needed: the map's in
+  // add_to_map() for the ~10 % of points the map takes, the coarse sample's here only for
+  // GICP or the normal agreement test.
   normals_.index(ws_.map_points);
   grid_.select(ws_.map_points, config_.scan_sample_m, ws_.icp_index);
   ws_.icp_normals.clear();
-  for (const std::int32_t i : ws_.icp_index) ws_.icp_normals.push_back(normals_.normal_at(static_cast<std::size_t>(i)));
+  if (config_.icp.method == IcpMethod::gicp || config_.icp.normal_agreement_cos > 0) {
+    for (const std::int32_t i : ws_.icp_index) ws_.icp_normals.push_back(normals_.normal_at(static_cast<std::size_t>(i)));
+  }
   gather_icp_points();
   return dropped;
 }
@@ -160,11 +164,11 @@ std::size_t LidarOdometry::add_to_map(const Eigen::Isometry3d& pose) noexcept {
   return dropped;
 }
 
-IcpResult LidarOdometry::register_sweep(const Eigen::Isometry3d& initial, double threshold_m, bool external_prior) const noexcept {
+IcpResult LidarOdometry::register_sweep(const Eigen::Isometry3d& initial, double threshold_m, bool external_prior) noexcept {
   const double kernel_m = config_.kernel_scale_m > 0 ? config_.kernel_scale_m : threshold_m / 3.0;
   IcpConfig icp = config_.icp;
   if (external_prior && icp.degeneracy_threshold > 0) icp.degeneracy_threshold = config_.prior_degeneracy_threshold;
-  return align(ws_.icp_points, map_, initial, threshold_m, kernel_m, icp, ws_.icp_normals);
+  return align(ws_.icp_points, map_, initial, threshold_m, kernel_m, icp, ws_.icp_normals, &nearest_);
 }
 
 LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const std::optional<Prior>& prior) noexcept {

@@ -53,7 +53,7 @@ struct Accumulator {
 
 void accumulate(std::span<const Eigen::Vector3d> source, std::span<const Eigen::Vector3f> source_normals,
                 const VoxelMap& map, const Eigen::Isometry3d& T, double max_corr, double scale, const IcpConfig& config,
-                Accumulator& acc) {
+                NearestCache* cache, Accumulator& acc) {
   VoxelMap::Neighbour nn;
   for (std::size_t i = 0; i < source.size(); ++i) {
     const Eigen::Vector3d p = T * source[i];
@@ -73,7 +73,7 @@ void accumulate(std::span<const Eigen::Vector3d> source, std::span<const Eigen::
       ++acc.n;
       continue;
     }
-    if (!map.nearest(p, max_corr, nn)) continue;
+    if (!(cache ? cache->nearest(i, p, nn) : map.nearest(p, max_corr, nn))) continue;
     const Eigen::Vector3d d = p - nn.point;
     bool has_normal = !nn.normal.isZero(0);
     if (has_normal && !source_normals.empty() && !source_normals[i].isZero(0)) {
@@ -136,13 +136,14 @@ std::optional<IcpMethod> parse_icp_method(std::string_view name) noexcept {
 
 IcpResult align(std::span<const Eigen::Vector3d> source, const VoxelMap& map, const Eigen::Isometry3d& initial,
                 double max_correspondence_m, double kernel_scale, const IcpConfig& config,
-                std::span<const Eigen::Vector3f> source_normals) noexcept {
+                std::span<const Eigen::Vector3f> source_normals, NearestCache* cache) noexcept {
   IcpResult result;
+  if (cache) cache->begin(map, max_correspondence_m);
   result.T_map_source = initial;
   IterationCycle cycle(initial, kSamePose);
   for (int it = 0; it < config.max_iterations; ++it) {
     Accumulator acc;
-    accumulate(source, source_normals, map, result.T_map_source, max_correspondence_m, kernel_scale, config, acc);
+    accumulate(source, source_normals, map, result.T_map_source, max_correspondence_m, kernel_scale, config, cache, acc);
     result.iterations = it + 1;
     result.correspondences = acc.n;
     result.H = acc.H;

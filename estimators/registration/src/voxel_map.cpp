@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "edgepose/est/registration/neighbour_cells.hpp"
 #include "edgepose/est/registration/scan_normals.hpp"
@@ -130,6 +131,7 @@ std::int32_t VoxelMap::voxel_at(const Eigen::Vector3d& q) const noexcept { retur
 bool VoxelMap::nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbour& out) const noexcept {
   const VoxelKey center = voxel_of(q, inv_voxel_);
   double best = max_distance_m * max_distance_m;
+  double second = std::numeric_limits<double>::infinity();  // every other point scanned
   std::int32_t best_slot = VoxelHashIndex::kNone;
   int best_i = 0;
   const auto scan = [&](std::int32_t slot) {
@@ -138,9 +140,12 @@ bool VoxelMap::nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbou
     for (int i = 0; i < r.count; ++i) {
       const double d = (pts[i] - q).squaredNorm();
       if (d < best) {
+        if (best_slot != VoxelHashIndex::kNone) second = best;
         best = d;
         best_slot = slot;
         best_i = i;
+      } else if (d < second) {
+        second = d;
       }
     }
   };
@@ -151,16 +156,19 @@ bool VoxelMap::nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbou
   // distance to the home voxel's nearest face shows at once.
   const Eigen::Vector3d local = q * inv_voxel_ - center.cast<double>();
   const double face = config_.voxel_m * std::min(local.minCoeff(), 1.0 - local.maxCoeff());
-  if (best_slot != VoxelHashIndex::kNone && face * face >= best) return finish(best_slot, best_i, best, out);
+  if (best_slot != VoxelHashIndex::kNone && face * face >= best) {
+    return finish(best_slot, best_i, best, std::min(second, face * face), out);
+  }
   const NeighbourCells cells(local, config_.voxel_m, 1, best);
-  cells.for_each(best, [&](const VoxelKey& offset) {
+  const double skipped_sq = cells.for_each(best, [&](const VoxelKey& offset) {
     if (offset.isZero()) return;
     if (const std::int32_t slot = index_.find(center + offset); slot != VoxelHashIndex::kNone) scan(slot);
   });
-  return finish(best_slot, best_i, best, out);
+  return finish(best_slot, best_i, best, std::min(second, skipped_sq), out);
 }
 
-bool VoxelMap::finish(std::int32_t slot, int i, double distance_sq, Neighbour& out) const noexcept {
+bool VoxelMap::finish(std::int32_t slot, int i, double distance_sq, double others_beyond_sq, Neighbour& out) const noexcept {
+  out.others_beyond_sq = others_beyond_sq;
   if (slot == VoxelHashIndex::kNone) return false;
   const std::size_t at = static_cast<std::size_t>(slot) * static_cast<std::size_t>(config_.max_points_per_voxel) +
                          static_cast<std::size_t>(i);

@@ -28,7 +28,10 @@ class LidarOdometry {
 
   struct Config {
     Mode mode = Mode::frame_to_map;
-    IcpConfig icp;
+    /// No normal agreement test: on the simulated roadways it changed nothing measurable
+    /// (six mixed seeds 0.142 % either way, features 0.018 %) and fitting the registration
+    /// sample's normals for it was a third of all work (docs/lidar-odometry.md).
+    IcpConfig icp{.normal_agreement_cos = 0.0};
     double min_range_m = 0.5;     ///< closer returns are the drone itself or rotor wash
     double max_range_m = 40.0;
     /// Box around the sensor to drop (the airframe), in the lidar frame; empty when min >= max.
@@ -121,7 +124,7 @@ class LidarOdometry {
     std::vector<Eigen::Vector3f> normals;      // of map_points, world frame; zero where the map takes none
     std::vector<float> ranges;                 // of map_points
     std::vector<std::int32_t> icp_index;       // icp_points as indices into map_points
-    std::vector<Eigen::Vector3f> icp_normals;  // their normals, sensor frame
+    std::vector<Eigen::Vector3f> icp_normals;  // their normals, sensor frame, where a test uses them (else empty)
   };
   std::size_t crop(const core::PointsView& sweep) noexcept;
   /// Samples `points` for the map and for registration, deskews the samples with the twist
@@ -132,13 +135,14 @@ class LidarOdometry {
   void redeskew(const Vector6d& twist_per_s) noexcept;
   void gather_icp_points() noexcept;
   std::size_t add_to_map(const Eigen::Isometry3d& pose) noexcept;
-  IcpResult register_sweep(const Eigen::Isometry3d& initial, double threshold_m, bool external_prior) const noexcept;
+  IcpResult register_sweep(const Eigen::Isometry3d& initial, double threshold_m, bool external_prior) noexcept;
 
   Config config_;
   Capacity capacity_;
   Workspace ws_;
   VoxelGrid grid_;
   ScanNormals normals_;
+  NearestCache nearest_;  // registration scratch: searches reused between iterations
   VoxelMap map_;
   AdaptiveThreshold threshold_;
   Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();

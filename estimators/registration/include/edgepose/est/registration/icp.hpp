@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "edgepose/est/registration/degeneracy.hpp"
+#include "edgepose/est/registration/nearest_cache.hpp"
 #include "edgepose/est/registration/robust_kernel.hpp"
 #include "edgepose/est/registration/voxel_map.hpp"
 
@@ -54,8 +55,10 @@ struct IcpResult {
 /// Correspondences farther than max_correspondence_m are rejected; kernel_scale sets the
 /// robust kernel's width (KISS-ICP uses a third of the threshold). `source_normals`, when not
 /// empty, holds one normal per source point (zero: none) for the normal agreement test.
+/// With a `cache`, nearest-neighbour searches that provably still hold are reused between
+/// iterations (same result, less work).
 IcpResult align(std::span<const Eigen::Vector3d> source, const VoxelMap& map, const Eigen::Isometry3d& initial,
                 double max_correspondence_m, double kernel_scale, const IcpConfig& config,
-                std::span<const Eigen::Vector3f> source_normals = {}) noexcept;
+                std::span<const Eigen::Vector3f> source_normals = {}, NearestCache* cache = nullptr) noexcept;
 
 }  // namespace edgepose::est

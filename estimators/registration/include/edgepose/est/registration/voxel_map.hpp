@@ -48,6 +48,9 @@ class VoxelMap {
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< the point's own normal; zero: none
     std::int32_t voxel = -1;
     double distance_sq = 0;
+    /// No other point of the 3x3x3 voxels searched is nearer to q than sqrt(this), found or
+    /// not: the certificate NearestCache reuses a search by.
+    double others_beyond_sq = 0;
   };
   bool nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbour& out) const noexcept;
 
@@ -82,8 +85,9 @@ class VoxelMap {
     int farthest = 0;  ///< index of the point measured at the longest range
   };
   void rebuild_index() noexcept;
-  /// Fills `out` with point i of voxel record `slot` (kNone: nothing found, false).
-  bool finish(std::int32_t slot, int i, double distance_sq, Neighbour& out) const noexcept;
+  /// Fills `out` with point i of voxel record `slot` (kNone: nothing found, false) and the
+  /// bound on every other point.
+  bool finish(std::int32_t slot, int i, double distance_sq, double others_beyond_sq, Neighbour& out) const noexcept;
   /// Where a point measured at `range` goes in voxel record `r`: a free slot, the farthest
   /// point's slot when this one was measured at under half its range, or -1 (ignored; also
   /// for a free slot when q is within min_spacing_m of a point the voxel holds).
