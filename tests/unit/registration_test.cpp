@@ -40,6 +40,16 @@ TEST(Se3, ExpAndLogAreInverse) {
   EXPECT_LT((se3_exp(small).matrix() - Eigen::Matrix4d::Identity()).norm(), 1e-12);
 }
 
+TEST(VoxelHashIndex, FloorToIntIsFloorForEveryValueInRange) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1e6, 1e6);
+  std::vector<double> xs{0.0, -0.0, 1.0, -1.0, 0.5, -0.5, 1e-300, -1e-300, std::nextafter(2.0, 0.0), std::nextafter(-2.0, 0.0),
+                         -2.0, 2147483647.0, -2147483648.0};
+  for (int i = 0; i < 10000; ++i) xs.push_back(u(rng));
+  for (int i = -50; i <= 50; ++i) xs.push_back(i * 0.1);  // cell edges as voxel_of() meets them
+  for (const double x : xs) EXPECT_EQ(floor_to_int(x), static_cast<int>(std::floor(x))) << x;
+}
+
 TEST(VoxelHashIndex, FindsWhatItStoredAndClearsInConstantTime) {
   VoxelHashIndex index(100);
   for (int i = 0; i < 100; ++i) ASSERT_TRUE(index.insert(VoxelKey(i, -i, i * 7), i));

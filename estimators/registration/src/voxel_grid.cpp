@@ -15,8 +15,10 @@ VoxelGrid::Counts VoxelGrid::select(std::span<const Eigen::Vector3d> in, double 
   const double inv = 1.0 / voxel_m;
   for (std::size_t i = 0; i < in.size(); ++i) {
     const VoxelKey key = voxel_of(in[i], inv);
-    if (index_.find(key) != VoxelHashIndex::kNone) continue;
-    if (kept.size() == kept.capacity() || !index_.insert(key, static_cast<std::int32_t>(kept.size()))) {
+    // One probe: insert() refuses a key it holds. Once full, a known key is no drop.
+    const bool room = kept.size() < kept.capacity() && index_.size() < index_.limit();
+    if (room ? !index_.insert(key, static_cast<std::int32_t>(kept.size())) : index_.find(key) != VoxelHashIndex::kNone) continue;
+    if (!room) {
       ++counts.dropped;
       continue;
     }

@@ -28,25 +28,4 @@ void VoxelHashIndex::clear(std::size_t max_expected) noexcept {
   }
 }
 
-std::int32_t VoxelHashIndex::find(const VoxelKey& key) const noexcept {
-  for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
-    const Entry& e = table_[i];
-    if (e.generation != generation_) return kNone;
-    if (e.key == key) return e.slot;
-  }
-}
-
-bool VoxelHashIndex::insert(const VoxelKey& key, std::int32_t slot) noexcept {
-  if (size_ >= limit_) return false;
-  for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
-    Entry& e = table_[i];
-    if (e.generation != generation_) {
-      e = {key, slot, generation_};
-      ++size_;
-      return true;
-    }
-    if (e.key == key) return false;
-  }
-}
-
 }  // namespace edgepose::est

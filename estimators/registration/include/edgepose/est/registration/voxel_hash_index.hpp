@@ -12,10 +12,21 @@ namespace edgepose::est {
 
 using VoxelKey = Eigen::Vector3i;
 
+/// floor(x) as an int, for x within int range. Baseline x86-64 (no SSE4.1) has no rounding
+/// instruction and GCC's inline floor() takes a dozen; truncating and correcting is exact.
+/// aarch64 and SSE4.1 round in one instruction.
+inline int floor_to_int(double x) noexcept {
+#if defined(__aarch64__) || defined(__SSE4_1__)
+  return static_cast<int>(std::floor(x));
+#else
+  const int truncated = static_cast<int>(x);
+  return truncated - (static_cast<double>(truncated) > x ? 1 : 0);
+#endif
+}
+
 /// Integer voxel of a point for cells of 1 / inv_size metres.
 inline VoxelKey voxel_of(const Eigen::Vector3d& p, double inv_size) noexcept {
-  return {static_cast<int>(std::floor(p.x() * inv_size)), static_cast<int>(std::floor(p.y() * inv_size)),
-          static_cast<int>(std::floor(p.z() * inv_size))};
+  return {floor_to_int(p.x() * inv_size), floor_to_int(p.y() * inv_size), floor_to_int(p.z() * inv_size)};
 }
 
 class VoxelHashIndex {
@@ -62,5 +73,27 @@ class VoxelHashIndex {
   std::size_t size_ = 0;
   std::uint32_t generation_ = 1;
 };
+
+// Inline: the probe loops of every grid's hot path.
+inline std::int32_t VoxelHashIndex::find(const VoxelKey& key) const noexcept {
+  for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+    const Entry& e = table_[i];
+    if (e.generation != generation_) return kNone;
+    if (e.key == key) return e.slot;
+  }
+}
+
+inline bool VoxelHashIndex::insert(const VoxelKey& key, std::int32_t slot) noexcept {
+  if (size_ >= limit_) return false;
+  for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+    Entry& e = table_[i];
+    if (e.generation != generation_) {
+      e = {key, slot, generation_};
+      ++size_;
+      return true;
+    }
+    if (e.key == key) return false;
+  }
+}
 
 }  // namespace edgepose::est
