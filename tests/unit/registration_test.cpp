@@ -195,11 +195,20 @@ TEST(NearestCache, AnswersAsAFreshSearchWouldAndReusesMostSearches) {
   }
   EXPECT_EQ(cache.reuses() + cache.searches(), 8 * 300U);
   EXPECT_GT(cache.reuses(), 5 * 300U);  // all but the first iterations' searches, nearly
-  // A new registration forgets them: the map may have changed.
-  cache.begin(map, 0.4);
+  // A new registration on the same map and distance keeps them; a changed map or distance
+  // forgets them.
   VoxelMap::Neighbour nn;
+  cache.begin(map, 0.4);
+  cache.nearest(0, queries[0], nn);
+  EXPECT_EQ(cache.searches(), 0U);
+  cache.begin(map, 0.5);
   cache.nearest(0, queries[0], nn);
   EXPECT_EQ(cache.searches(), 1U);
+  map.add(std::vector<Eigen::Vector3d>{queries[0] + Eigen::Vector3d(0.01, 0, 0)});
+  cache.begin(map, 0.5);
+  ASSERT_TRUE(cache.nearest(0, queries[0], nn));
+  EXPECT_EQ(cache.searches(), 1U);
+  EXPECT_NEAR(nn.distance_sq, 1e-4, 1e-12);  // the point just added
 }
 
 TEST(VoxelMap, APointBesideAKeptOneIsNotAddedUnlessItWasMeasuredNearer) {

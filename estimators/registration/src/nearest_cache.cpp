@@ -13,11 +13,13 @@ constexpr double kSlackM = 1e-9;
 NearestCache::NearestCache(std::size_t max_points) : entries_(max_points) {}
 
 void NearestCache::begin(const VoxelMap& map, double max_distance_m) noexcept {
-  map_ = &map;
-  max_distance_m_ = max_distance_m;
-  inv_voxel_ = 1.0 / map.config().voxel_m;
   searches_ = 0;
   reuses_ = 0;
+  if (map_ == &map && map_version_ == map.version() && max_distance_m_ == max_distance_m) return;
+  map_ = &map;
+  map_version_ = map.version();
+  max_distance_m_ = max_distance_m;
+  inv_voxel_ = 1.0 / map.config().voxel_m;
   if (++generation_ == 0) {  // wrapped: no entry may look valid
     for (Entry& e : entries_) e.generation = 0;
     generation_ = 1;

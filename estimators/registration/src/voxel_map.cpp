@@ -3,6 +3,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -28,12 +29,19 @@ VoxelMap::VoxelMap(const Config& config, std::size_t max_voxels)
       normals_(points_.size(), Eigen::Vector3f::Zero()),
       ranges_(points_.size(), 0.0f),
       shapes_(max_voxels),
-      shape_version_(max_voxels, 0) {}
+      shape_version_(max_voxels, 0) {
+  changed();
+}
+
+void VoxelMap::changed() noexcept {
+  static std::atomic<std::uint64_t> last{0};  // process-wide: versions are never reused
+  version_ = ++last;
+}
 
 void VoxelMap::clear() noexcept {
   index_.clear();
   records_used_ = 0;
-  ++version_;
+  changed();
 }
 
 std::size_t VoxelMap::add(std::span<const Eigen::Vector3d> points, std::span<const Eigen::Vector3f> normals,
@@ -66,7 +74,7 @@ std::size_t VoxelMap::add(std::span<const Eigen::Vector3d> points, std::span<con
       r.farthest = static_cast<int>(std::max_element(&ranges_[base], &ranges_[base] + r.count) - &ranges_[base]);
     }
   }
-  ++version_;
+  changed();
   return dropped;
 }
 
@@ -111,7 +119,7 @@ void VoxelMap::evict_far_from(const Eigen::Vector3d& center) noexcept {
   records_used_ = kept;
   if (moved) {
     rebuild_index();
-    ++version_;
+    changed();
   }
 }
 

@@ -21,8 +21,9 @@ class NearestCache {
   /// Room for `max_points` source points; more are searched every time.
   explicit NearestCache(std::size_t max_points);
 
-  /// Forgets every search: call at the start of each registration (the map or the
-  /// correspondence distance may have changed since the last one).
+  /// Call at the start of each registration. The searches are kept while the map (its
+  /// version) and the correspondence distance stay the same: a second registration of the
+  /// same sweep after a new deskew starts from them.
   void begin(const VoxelMap& map, double max_distance_m) noexcept;
   /// map.nearest(q, max_distance_m) for source point `i` now at `q`.
   bool nearest(std::size_t i, const Eigen::Vector3d& q, VoxelMap::Neighbour& out) noexcept;
@@ -40,6 +41,7 @@ class NearestCache {
     VoxelMap::Neighbour neighbour;
   };
   const VoxelMap* map_ = nullptr;
+  std::uint64_t map_version_ = 0;
   double max_distance_m_ = 0;
   double inv_voxel_ = 1;
   std::uint32_t generation_ = 0;

@@ -76,6 +76,9 @@ class VoxelMap {
   std::size_t voxel_count() const noexcept { return records_used_; }
   std::size_t point_count() const noexcept;
   std::size_t capacity() const noexcept { return max_voxels_; }
+  /// Changes with every change of the map, and no two maps in the process ever share one:
+  /// equal versions mean the same points (NearestCache keeps its searches by it).
+  std::uint64_t version() const noexcept { return version_; }
   const Config& config() const noexcept { return config_; }
 
  private:
@@ -113,8 +116,9 @@ class VoxelMap {
   std::vector<Eigen::Vector3f> normals_; // one per point slot
   std::vector<float> ranges_;            // one per point slot
   mutable std::vector<Shape> shapes_;
-  mutable std::vector<std::uint32_t> shape_version_;  // map version each shape was computed at
-  std::uint32_t version_ = 1;                          // bumped by every change of the map
+  void changed() noexcept;                             // a new version_
+  mutable std::vector<std::uint64_t> shape_version_;  // map version each shape was computed at
+  std::uint64_t version_ = 0;                          // set by the constructor and every change
   std::size_t records_used_ = 0;
 };
 
