@@ -139,25 +139,27 @@ void LidarOdometry::gather_icp_points() noexcept {
 std::size_t LidarOdometry::add_to_map(const Eigen::Isometry3d& pose) noexcept {
   ws_.world_points.clear();
   ws_.ranges.clear();
-  for (const Eigen::Vector3d& p : ws_.map_points) {
-    ws_.world_points.push_back(pose * p);
-    ws_.ranges.push_back(static_cast<float>(p.norm()));
-  }
-  const Eigen::Matrix3f R = pose.linear().cast<float>();
   ws_.normals.clear();
-  ws_.normals.resize(ws_.map_points.size(), Eigen::Vector3f::Zero());  // within capacity: no allocation
+  const Eigen::Matrix3f R = pose.linear().cast<float>();
   for (std::size_t i = 0; i < ws_.map_points.size(); ++i) {
-    if (!map_.accepts(ws_.world_points[i], ws_.ranges[i])) continue;  // the map ignores it: no normal needed
-    const Eigen::Vector3f n = normals_.normal_at(i);
-    if (!n.isZero(0)) {
-      ws_.normals[i] = R * n;
-      continue;
+    const Eigen::Vector3d world = pose * ws_.map_points[i];
+    const auto range = static_cast<float>(ws_.map_points[i].norm());
+    // Only what the map would store goes on (most of a sweep repeats what it holds), and
+    // only that needs a normal.
+    if (!map_.accepts(world, range)) continue;
+    Eigen::Vector3f normal = normals_.normal_at(i);
+    if (!normal.isZero(0)) {
+      normal = R * normal;
+    } else {
+      // Not a plane in this sweep alone: try the rings earlier sweeps left around it.
+      Eigen::Vector3d fitted;
+      const double radius = std::clamp(config_.normals.radius_per_range * static_cast<double>(range),
+                                       config_.normals.min_radius_m, config_.normals.max_radius_m);
+      if (map_.fit_normal(world, std::min(radius, config_.voxel_m), fitted)) normal = fitted.cast<float>();
     }
-    // Not a plane in this sweep alone: try the rings earlier sweeps left around it.
-    Eigen::Vector3d fitted;
-    const double radius = std::clamp(config_.normals.radius_per_range * static_cast<double>(ws_.ranges[i]),
-                                     config_.normals.min_radius_m, config_.normals.max_radius_m);
-    if (map_.fit_normal(ws_.world_points[i], std::min(radius, config_.voxel_m), fitted)) ws_.normals[i] = fitted.cast<float>();
+    ws_.world_points.push_back(world);  // within capacity: no allocation
+    ws_.ranges.push_back(range);
+    ws_.normals.push_back(normal);
   }
   const std::size_t dropped = map_.add(ws_.world_points, ws_.normals, ws_.ranges);
   map_.evict_far_from(pose.translation());

@@ -122,11 +122,11 @@ class LidarOdometry {
     std::vector<std::int32_t> sample_index;    // the map sample as indices into the cropped sweep
     std::vector<Eigen::Vector3d> sample_raw;   // the map sample as measured
     std::vector<float> sample_times;
-    std::vector<Eigen::Vector3d> map_points;   // the map sample deskewed, added to the map
-    std::vector<Eigen::Vector3d> icp_points;   // 1.5 voxel sample, registered
-    std::vector<Eigen::Vector3d> world_points;
-    std::vector<Eigen::Vector3f> normals;      // of map_points, world frame; zero where the map takes none
-    std::vector<float> ranges;                 // of map_points
+    std::vector<Eigen::Vector3d> map_points;   // the map sample deskewed, offered to the map
+    std::vector<Eigen::Vector3d> icp_points;   // the registration sample
+    std::vector<Eigen::Vector3d> world_points; // the map points the map accepts, world frame
+    std::vector<Eigen::Vector3f> normals;      // of world_points, world frame; zero: none
+    std::vector<float> ranges;                 // of world_points
     std::vector<std::int32_t> icp_index;       // icp_points as indices into map_points
     std::vector<Eigen::Vector3f> icp_normals;  // their normals, sensor frame, where a test uses them (else empty)
   };
