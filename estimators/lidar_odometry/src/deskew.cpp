@@ -35,8 +35,10 @@ void times_from_azimuth(std::span<const Eigen::Vector3d> points, double start, d
   constexpr double kTwoPi = 6.283185307179586;
   const double sign = spin == SpinDirection::clockwise ? -1.0 : 1.0;
   for (std::size_t i = 0; i < points.size(); ++i) {
+    // atan2 and start lie in [-pi, pi]: one turn added or taken brings it into [0, 2 pi).
     double turned = sign * (std::atan2(points[i].y(), points[i].x()) - start);
-    turned = std::fmod(turned + 2 * kTwoPi, kTwoPi);
+    if (turned < 0) turned += kTwoPi;
+    if (turned >= kTwoPi) turned -= kTwoPi;
     times_s[i] = static_cast<float>(turned / kTwoPi * period_s);
   }
 }
