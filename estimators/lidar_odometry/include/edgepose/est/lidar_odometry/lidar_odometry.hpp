@@ -53,9 +53,9 @@ class LidarOdometry {
     double kernel_scale_m = 0.0;   ///< robust kernel width; 0: a third of the correspondence threshold (KISS-ICP)
     double map_sample_m = 0.1;     ///< a sweep is thinned to one point per cell of this size for the map
     /// And to this for registration: KISS-ICP's 1.5 alpha with alpha = max range / 100 (Vizzo
-    /// et al. 2023, Sec. III-B). Against 0.3 m: six mixed seeds 0.142 -> 0.028 % (the sample
-    /// weighs far structure as much as the near walls), features 0.018 -> 0.022 %, a quarter
-    /// less work; the featureless box without a prior is flagged less (docs/lidar-odometry.md).
+    /// et al. 2023, Sec. III-B). Against 0.3 m: six mixed seeds 0.142 -> 0.028 % (far structure
+    /// weighs more evenly against the near walls), features 0.018 -> 0.022 %, 18 % fewer
+    /// instructions; the featureless box without a prior is flagged less (docs/lidar-odometry.md).
     double scan_sample_m = 0.6;
     double map_radius_m = 40.0;    ///< map voxels beyond this from the sensor are evicted
     double outlier_radius_m = 0.0; ///< > 0: drop points with fewer than outlier_min_neighbours within
