@@ -121,12 +121,19 @@ TEST(VoxelGrid, KeepsOnePointPerVoxelAndDropsIsolatedOnes) {
   EXPECT_EQ(out[static_cast<std::size_t>(kept.back())].x(), out[9].x());  // the line's points, in order
 }
 
+// n points uniform in the cube [-half, half]^3.
+std::vector<Eigen::Vector3d> uniform_cloud(std::mt19937& rng, double half, int n) {
+  std::uniform_real_distribution<double> u(-half, half);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < n; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  return pts;
+}
+
 TEST(VoxelMap, NearestIsTheTrueNearestWithinRange) {
   VoxelMap map({0.5, 20, 100}, 10000);
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-3, 3);
-  std::vector<Eigen::Vector3d> pts;
-  for (int i = 0; i < 3000; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  const std::vector<Eigen::Vector3d> pts = uniform_cloud(rng, 3.0, 3000);
   EXPECT_EQ(map.add(pts), 0U);
   std::size_t stored = map.point_count();
   for (int q = 0; q < 200; ++q) {
@@ -149,8 +156,7 @@ TEST(VoxelMap, NoOtherPointIsNearerThanTheSearchsBound) {
   VoxelMap map({0.5, 20, 100}, 10000);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-2, 2);
-  std::vector<Eigen::Vector3d> pts;
-  for (int i = 0; i < 2000; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  const std::vector<Eigen::Vector3d> pts = uniform_cloud(rng, 2.0, 2000);
   map.add(pts);
   int found = 0;
   for (int q = 0; q < 300; ++q) {
@@ -172,11 +178,8 @@ TEST(VoxelMap, NoOtherPointIsNearerThanTheSearchsBound) {
 TEST(NearestCache, AnswersAsAFreshSearchWouldAndReusesMostSearches) {
   VoxelMap map({0.5, 20, 100}, 10000);
   std::mt19937 rng(4);
-  std::uniform_real_distribution<double> u(-3, 3);
-  std::vector<Eigen::Vector3d> pts, queries;
-  for (int i = 0; i < 3000; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
-  for (int i = 0; i < 400; ++i) queries.emplace_back(u(rng), u(rng), u(rng));
-  map.add(pts);
+  map.add(uniform_cloud(rng, 3.0, 3000));
+  std::vector<Eigen::Vector3d> queries = uniform_cloud(rng, 3.0, 400);
   NearestCache cache(300);  // fewer than the queries: the rest are searched every time
   // Steps that shrink as Gauss-Newton's do: the first moves points by centimetres.
   std::normal_distribution<double> step(0, 1);
