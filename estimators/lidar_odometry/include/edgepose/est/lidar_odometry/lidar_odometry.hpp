@@ -48,8 +48,11 @@ class LidarOdometry {
     /// With an external Prior, directions whose constraint scores below this keep the prior
     /// (icp.degeneracy_threshold applies without one: a constant-velocity guess is worth less
     /// than a weak registration). Featureless box: 0.002-0.012 along the axis, mixed roadway's
-    /// smooth stretch 0.01-0.03 (docs/lidar-odometry.md).
-    double prior_degeneracy_threshold = 0.005;
+    /// smooth stretch 0.01-0.03 (docs/lidar-odometry.md). 0.008 since the 0.6 m registration
+    /// sample, whose far points lift the box's axis: on four box seeds 0.005 left 44 of 800
+    /// sweeps unflagged and 6 backward steps, 0.008 left 17 and 5; six mixed seeds 0.025 %
+    /// either way.
+    double prior_degeneracy_threshold = 0.008;
     double kernel_scale_m = 0.0;   ///< robust kernel width; 0: a third of the correspondence threshold (KISS-ICP)
     double map_sample_m = 0.1;     ///< a sweep is thinned to one point per cell of this size for the map
     /// And to this for registration: KISS-ICP's 1.5 alpha with alpha = max range / 100 (Vizzo
