@@ -35,7 +35,7 @@ class NearestCache {
   struct Entry {
     Eigen::Vector3d query = Eigen::Vector3d::Zero();  // where the point was when searched
     VoxelKey home = VoxelKey::Zero();                  // its voxel then: the 3x3x3 searched
-    double others_beyond_m = 0;
+    double others_beyond_m = 0;                        // sqrt of neighbour.others_beyond_sq, taken once
     std::uint32_t generation = 0;                      // valid when equal to generation_
     bool found = false;
     VoxelMap::Neighbour neighbour;

@@ -88,6 +88,7 @@ class VoxelMap {
     int farthest = 0;  ///< index of the point measured at the longest range
   };
   void rebuild_index() noexcept;
+  void changed() noexcept;  ///< takes a new version_
   /// Fills `out` with point i of voxel record `slot` (kNone: nothing found, false) and the
   /// bound on every other point.
   bool finish(std::int32_t slot, int i, double distance_sq, double others_beyond_sq, Neighbour& out) const noexcept;
@@ -116,7 +117,6 @@ class VoxelMap {
   std::vector<Eigen::Vector3f> normals_; // one per point slot
   std::vector<float> ranges_;            // one per point slot
   mutable std::vector<Shape> shapes_;
-  void changed() noexcept;                             // a new version_
   mutable std::vector<std::uint64_t> shape_version_;  // map version each shape was computed at
   std::uint64_t version_ = 0;                          // set by the constructor and every change
   std::size_t records_used_ = 0;
