@@ -9,7 +9,7 @@ set(EDGEPOSE_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 # edgepose_test(<name> LABEL <label> SOURCES ... DEPS ...)
 # One GTest binary, discovered at test time (works under CMAKE_CROSSCOMPILING_EMULATOR).
 function(edgepose_test name)
-  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL;PREFIX" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -18,8 +18,9 @@ function(edgepose_test name)
     EDGEPOSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     EDGEPOSE_CLI="$<TARGET_FILE:edgepose>")
   edgepose_target_defaults(${name})
+  # PREFIX keeps two builds of one test source apart: ctest sets properties by test name.
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${ARG_LABEL}
-                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+                       TEST_PREFIX "${ARG_PREFIX}" WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 
 # Fixtures shared by the suites: scratch folders and writers for the replay formats.

@@ -29,7 +29,9 @@ add_dependencies(integration_binpick_fit edgepose)
 
 # The simulated cell end to end (render -> train -> locate against the renderer's exact poses)
 # and the CLI's bad-input errors: needs the renderer (OpenCV imgcodecs). The default run uses 40
-# training and 15 test views; bench_binpick_train the brief's 150 and 50.
+# training and 15 test views; bench_binpick_train (label bench, with EDGEPOSE_BUILD_BENCHMARKS,
+# about two minutes on two cores) the brief's 150 and 50:
+#   ctest --test-dir build/bench -L bench -R bench.BinpickCell -V
 if(TARGET edgepose_binpick_sim AND TARGET edgepose_est_bin_picking_vision)
   edgepose_test(integration_binpick_train LABEL integration
                 SOURCES integration/binpick_train_test.cpp integration/cli_process.cpp
@@ -37,7 +39,9 @@ if(TARGET edgepose_binpick_sim AND TARGET edgepose_est_bin_picking_vision)
   target_compile_definitions(integration_binpick_train PRIVATE EDGEPOSE_CLI_EMULATOR="${binpick_cli_emulator}")
   target_include_directories(integration_binpick_train PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/integration)
   add_dependencies(integration_binpick_train edgepose)
-  edgepose_test(bench_binpick_train LABEL bench
+endif()
+if(EDGEPOSE_BUILD_BENCHMARKS AND TARGET edgepose_binpick_sim AND TARGET edgepose_est_bin_picking_vision)
+  edgepose_test(bench_binpick_train LABEL bench PREFIX bench.
                 SOURCES integration/binpick_train_test.cpp integration/cli_process.cpp
                 DEPS edgepose_test_support nlohmann_json::nlohmann_json)
   target_compile_definitions(bench_binpick_train PRIVATE EDGEPOSE_CLI_EMULATOR="${binpick_cli_emulator}"
