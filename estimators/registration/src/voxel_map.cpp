@@ -14,10 +14,6 @@ namespace edgepose::est {
 
 namespace {
 constexpr int kMinShapePoints = 5;
-// A fitted normal needs two rings' worth of points: a single ring across the ball (5-8 points
-// at a 0.1 m map sample) plus two off-surface points also "spans a plane", tilted about the ring
-// (floor rings ahead of the sensor gave normals 25-65 deg off vertical; docs/lidar-odometry.md).
-constexpr int kMinFitPoints = 10;
 // NDT covariances are regularised so the smallest eigenvalue is at least this fraction of the
 // largest (Magnusson 2009, Sec. 6.2), keeping a flat cell's information finite.
 constexpr double kNdtMinEigenRatio = 0.01;
@@ -219,7 +215,7 @@ Eigen::Matrix3d VoxelMap::Moments::covariance() const noexcept {
 
 bool VoxelMap::fit_normal(const Eigen::Vector3d& q, double radius_m, Eigen::Vector3d& normal) const noexcept {
   const Moments m = moments_around(voxel_of(q, inv_voxel_), q, radius_m);
-  return m.n >= kMinFitPoints && plane_normal(m.covariance(), normal);
+  return m.n >= kMinShapePoints && plane_normal(m.covariance(), normal);
 }
 
 const VoxelMap::Shape& VoxelMap::shape(std::int32_t voxel) const noexcept {

@@ -31,11 +31,7 @@ class LidarOdometry {
     /// No normal agreement test: on the simulated roadways it changed nothing measurable
     /// (six mixed seeds 0.142 % either way, features 0.018 %) and fitting the registration
     /// sample's normals for it was a third of all work (docs/lidar-odometry.md).
-    /// Degeneracy threshold 0.0005 (the core's 0.001) since the map's normal fit needs 10
-    /// points: the mixed roadway's smooth stretch, which the far bends still constrain, then
-    /// flags ~115 sweeps per seed at 0.001 and drifts on the constant-velocity guess (six
-    /// seeds 0.057 %), at 0.0005 none and 0.027 % (docs/lidar-odometry.md).
-    IcpConfig icp{.degeneracy_threshold = 0.0005, .normal_agreement_cos = 0.0};
+    IcpConfig icp{.normal_agreement_cos = 0.0};
     double min_range_m = 0.5;     ///< closer returns are the drone itself or rotor wash
     double max_range_m = 40.0;
     /// Box around the sensor to drop (the airframe), in the lidar frame; empty when min >= max.

@@ -55,8 +55,8 @@ class VoxelMap {
   bool nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbour& out) const noexcept;
 
   /// The plane through the map points within `radius_m` (at most one voxel size) of q, when
-  /// at least 10 of them form one (plane_normal). Earlier sweeps' rings cross a surface one
-  /// sweep sees as a single ring (a floor at grazing incidence).
+  /// they form one (plane_normal). Earlier sweeps' rings cross a surface one sweep sees as a
+  /// single ring (a floor at grazing incidence).
   bool fit_normal(const Eigen::Vector3d& q, double radius_m, Eigen::Vector3d& normal) const noexcept;
 
   /// Plane and distribution around a voxel: of the points in it and its 26 neighbours within
