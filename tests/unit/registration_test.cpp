@@ -132,12 +132,10 @@ std::vector<Eigen::Vector3d> uniform_cloud(std::mt19937& rng, double half, int n
 TEST(VoxelMap, NearestIsTheTrueNearestWithinRange) {
   VoxelMap map({0.5, 20, 100}, 10000);
   std::mt19937 rng(2);
-  std::uniform_real_distribution<double> u(-3, 3);
   const std::vector<Eigen::Vector3d> pts = uniform_cloud(rng, 3.0, 3000);
   EXPECT_EQ(map.add(pts), 0U);
   std::size_t stored = map.point_count();
-  for (int q = 0; q < 200; ++q) {
-    const Eigen::Vector3d query(u(rng), u(rng), u(rng));
+  for (const Eigen::Vector3d& query : uniform_cloud(rng, 3.0, 200)) {
     VoxelMap::Neighbour nn;
     if (!map.nearest(query, 0.5, nn)) continue;
     // Brute force over the stored points must not find anything closer.
@@ -155,12 +153,12 @@ TEST(VoxelMap, NearestIsTheTrueNearestWithinRange) {
 TEST(VoxelMap, NoOtherPointIsNearerThanTheSearchsBound) {
   VoxelMap map({0.5, 20, 100}, 10000);
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> u(-2, 2);
   const std::vector<Eigen::Vector3d> pts = uniform_cloud(rng, 2.0, 2000);
   map.add(pts);
   int found = 0;
-  for (int q = 0; q < 300; ++q) {
-    const Eigen::Vector3d query(u(rng), u(rng), u(rng));
+  const std::vector<Eigen::Vector3d> queries = uniform_cloud(rng, 2.0, 300);
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    const Eigen::Vector3d& query = queries[q];
     VoxelMap::Neighbour nn;
     const bool hit = map.nearest(query, 0.3, nn);
     found += hit ? 1 : 0;
