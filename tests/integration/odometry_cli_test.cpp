@@ -5,6 +5,8 @@
 
 #include <cstdio>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cli_process.hpp"
 #include "test_files.hpp"
@@ -60,12 +62,19 @@ double json_number(const std::string& json, const std::string& key) {
 // The smooth featureless box constrains nothing along its axis: with a flight controller's
 // motion estimate (tunnel-sim's prior.txt: 5 % long, noisy) every sweep after the first is
 // flagged degenerate, the along-axis motion is the prior's (so the error is the prior's, not
-// a slide), and the estimate never steps backwards.
-TEST(OdometryCli, FeaturelessBoxIsFlaggedAndHoldsTheExternalPrior) {
+// a slide), and the estimate never steps backwards or stands still. Seed 9's floor normals
+// ahead once gave the axis a false constraint: without the prior's gate it stood still and
+// stepped back from sweep 8 (docs/lidar-odometry.md).
+class FeaturelessBox : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(FeaturelessBox, IsFlaggedAndHoldsTheExternalPrior) {
   const bool emulated = !std::string(EDGEPOSE_CLI_EMULATOR).empty();
   const std::string sweeps = emulated ? "15" : "60";
-  const std::string dir = scratch_dir("odometry-featureless");
-  ASSERT_EQ(run_cli({"tunnel-sim", "--preset", "featureless", "--sweeps", sweeps, "--out", dir + "/seq"}, 120000).exit_code, 0);
+  const std::string seed = GetParam();  // empty: the simulator's default
+  const std::string dir = scratch_dir("odometry-featureless" + seed);
+  std::vector<std::string> sim = {"tunnel-sim", "--preset", "featureless", "--sweeps", sweeps, "--out", dir + "/seq"};
+  if (!seed.empty()) sim.insert(sim.end(), {"--seed", seed});
+  ASSERT_EQ(run_cli(sim, 120000).exit_code, 0);
   const CliResult odo = run_cli({"odometry", "--input", dir + "/seq", "--prior", dir + "/seq/prior.txt", "--output",
                                  dir + "/est.txt", "--json"}, 300000);
   ASSERT_EQ(odo.exit_code, 0) << odo.err;
@@ -73,13 +82,19 @@ TEST(OdometryCli, FeaturelessBoxIsFlaggedAndHoldsTheExternalPrior) {
   const CliResult prior = run_cli({"eval-traj", "--estimate", dir + "/seq/prior.txt", "--ground-truth", dir + "/seq/poses.txt", "--json"});
   ASSERT_EQ(est.exit_code, 0) << est.err;
   ASSERT_EQ(prior.exit_code, 0) << prior.err;
-  std::printf("featureless box, %s sweeps: %s\n  estimate %s\n  prior %s\n", sweeps.c_str(), odo.out.c_str(), est.out.c_str(),
-              prior.out.c_str());
+  std::printf("featureless box seed '%s', %s sweeps: %s\n  estimate %s\n  prior %s\n", seed.c_str(), sweeps.c_str(),
+              odo.out.c_str(), est.out.c_str(), prior.out.c_str());
   const double frames = json_number(odo.out, "frames");
   EXPECT_GE(json_number(odo.out, "degenerate_frames"), 0.8 * (frames - 1));
   EXPECT_EQ(json_number(est.out, "backward_steps"), 0.0);
+  EXPECT_EQ(json_number(est.out, "stalled_steps"), 0.0);
   EXPECT_LT(json_number(est.out, "ate_aligned_pct"), 1.25 * json_number(prior.out, "ate_aligned_pct"));
 }
+
+INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBox, ::testing::Values("", "9"),
+                         [](const ::testing::TestParamInfo<const char*>& p) {
+                           return p.param[0] != '\0' ? std::string("seed") + p.param : std::string("default_seed");
+                         });
 
 // A prior file must cover every sweep.
 TEST(OdometryCli, APriorShorterThanTheInputIsAClearError) {

@@ -46,17 +46,20 @@ TEST(TrajectoryMetrics, AScaleErrorShowsInRelativeTranslation) {
   EXPECT_NEAR(e->final_drift_m, 0.1, 1e-9);
 }
 
-TEST(TrajectoryMetrics, CountsStepsAgainstTheDirectionOfTravel) {
+TEST(TrajectoryMetrics, CountsStepsAgainstAndShortOfTheDirectionOfTravel) {
   const Trajectory gt = straight_line(11, 0.1);
   Trajectory est = straight_line(11, 0.1);
   auto e = evaluate_trajectory(est, gt);
   ASSERT_TRUE(e);
   EXPECT_EQ(e->backward_steps, 0U);
+  EXPECT_EQ(e->stalled_steps, 0U);
   est[5].translation().x() = 0.35;  // step 4 -> 5 goes 5 cm back (and 5 -> 6 25 cm forward)
-  est[8].translation().x() = 0.695; // 0.5 cm back: within the 1 cm tolerance
+  est[8].translation().x() = 0.695; // 0.5 cm back: within the 1 cm tolerance, but a stall
+  est[2].translation().x() = 0.14;  // step 1 -> 2 covers 4 of 10 cm: a stall (2 -> 3 covers 16)
   e = evaluate_trajectory(est, gt);
   ASSERT_TRUE(e);
   EXPECT_EQ(e->backward_steps, 1U);
+  EXPECT_EQ(e->stalled_steps, 3U);
 }
 
 TEST(TrajectoryMetrics, ReadsKittiFilesAndNamesBadLines) {

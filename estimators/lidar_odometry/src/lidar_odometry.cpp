@@ -166,11 +166,27 @@ std::size_t LidarOdometry::add_to_map(const Eigen::Isometry3d& pose) noexcept {
   return dropped;
 }
 
-IcpResult LidarOdometry::register_sweep(const Eigen::Isometry3d& initial, double threshold_m, bool external_prior) noexcept {
+IcpResult LidarOdometry::register_sweep(const Eigen::Isometry3d& initial, double threshold_m,
+                                        double degeneracy_threshold) noexcept {
   const double kernel_m = config_.kernel_scale_m > 0 ? config_.kernel_scale_m : threshold_m / 3.0;
   IcpConfig icp = config_.icp;
-  if (external_prior && icp.degeneracy_threshold > 0) icp.degeneracy_threshold = config_.prior_degeneracy_threshold;
+  icp.degeneracy_threshold = degeneracy_threshold;
   return align(ws_.icp_points, map_, initial, threshold_m, kernel_m, icp, ws_.icp_normals, &nearest_);
+}
+
+void LidarOdometry::gate_by_prior(IcpResult& icp, const Eigen::Isometry3d& predicted) const noexcept {
+  for (int i = 0; i < 6; ++i) {
+    if (icp.degeneracy.eigenvalues(i) >= config_.prior_gate_constraint) break;  // ascending
+    const Eigen::Vector3d direction = icp.degeneracy.eigenvectors.col(i).head<3>();
+    if (direction.squaredNorm() < 0.5) continue;  // mostly a rotation: the gate is on position
+    const Eigen::Vector3d d = direction.normalized();
+    const double moved = d.dot(icp.T_map_source.translation() - predicted.translation());
+    const double excess = moved - std::clamp(moved, -config_.prior_gate_m, config_.prior_gate_m);
+    if (excess == 0) continue;
+    icp.T_map_source.translation() -= excess * d;
+    // Along it the pose is now the prior's: reported (and its variance) as degenerate.
+    icp.degeneracy.degenerate_count = std::max(icp.degeneracy.degenerate_count, i + 1);
+  }
 }
 
 LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const std::optional<Prior>& prior) noexcept {
@@ -207,7 +223,12 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
 
   const Eigen::Isometry3d predicted = pose_ * predicted_delta;
   result.threshold_m = threshold_.threshold_m();
-  IcpResult icp = register_sweep(predicted, result.threshold_m, prior.has_value());
+  // A constant-velocity guess is worth less than a weak registration; an external prior more,
+  // and it gates the registration (with the degeneracy analysis on: 0 turns both off).
+  const bool gated = prior && config_.icp.degeneracy_threshold > 0;
+  const double degeneracy = gated ? config_.prior_degeneracy_threshold : config_.icp.degeneracy_threshold;
+  IcpResult icp = register_sweep(predicted, result.threshold_m, degeneracy);
+  if (gated) gate_by_prior(icp, predicted);
   if (config_.deskew && icp.T_map_source.matrix().allFinite()) {
     // Deskew again with the motion just measured when it differs from the predicted one
     // (and on the second sweep, whose prediction knew nothing), then refine.
@@ -224,7 +245,8 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
       } else {
         redeskew(measured_twist);
       }
-      icp = register_sweep(icp.T_map_source, result.threshold_m, prior.has_value());
+      icp = register_sweep(icp.T_map_source, result.threshold_m, degeneracy);
+      if (gated) gate_by_prior(icp, predicted);
     }
   }
   second_ = false;

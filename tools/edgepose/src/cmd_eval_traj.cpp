@@ -36,13 +36,14 @@ int cmd_eval_traj(int argc, char** argv) {
     j.add("poses", static_cast<std::uint64_t>(e->poses)).add("path_length_m", e->path_length_m)
         .add("ate_rmse_m", e->ate_rmse_m).add("ate_rmse_aligned_m", e->ate_rmse_aligned_m).add("ate_aligned_pct", pct)
         .add("rpe_translation_pct", e->rpe_translation_pct).add("rpe_rotation_deg_per_m", e->rpe_rotation_deg_per_m)
-        .add("final_drift_m", e->final_drift_m).add("backward_steps", static_cast<std::uint64_t>(e->backward_steps));
+        .add("final_drift_m", e->final_drift_m).add("backward_steps", static_cast<std::uint64_t>(e->backward_steps))
+        .add("stalled_steps", static_cast<std::uint64_t>(e->stalled_steps));
     std::puts(j.str().c_str());
   } else {
     std::printf("poses %zu, path %.2f m\nATE RMSE %.4f m (aligned %.4f m = %.3f %% of path)\n"
-                "relative: %.3f %% translation, %.5f deg/m rotation\nfinal drift %.4f m, %zu steps backwards\n",
+                "relative: %.3f %% translation, %.5f deg/m rotation\nfinal drift %.4f m, %zu steps backwards, %zu stalled (under half the true step)\n",
                 e->poses, e->path_length_m, e->ate_rmse_m, e->ate_rmse_aligned_m, pct, e->rpe_translation_pct,
-                e->rpe_rotation_deg_per_m, e->final_drift_m, e->backward_steps);
+                e->rpe_rotation_deg_per_m, e->final_drift_m, e->backward_steps, e->stalled_steps);
   }
   return kExitOk;
 }

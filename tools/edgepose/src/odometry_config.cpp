@@ -36,6 +36,8 @@ void parse(const YAML::Node& root, est::LidarOdometry::Config& c) {
   c.icp.convergence_step = f.number("convergence_step", 1e-9, 1, c.icp.convergence_step);
   c.icp.degeneracy_threshold = f.number("degeneracy_threshold", 0, 10, c.icp.degeneracy_threshold);
   c.prior_degeneracy_threshold = f.number("prior_degeneracy_threshold", 0, 10, c.prior_degeneracy_threshold);
+  c.prior_gate_constraint = f.number("prior_gate_constraint", 0, 10, c.prior_gate_constraint);
+  c.prior_gate_m = f.number("prior_gate_m", 0, 100, c.prior_gate_m);
   c.icp.damping = f.number("damping", 0, 1e6, c.icp.damping);
   c.min_range_m = f.number("min_range_m", 0, 1000, c.min_range_m);
   c.max_range_m = f.number("max_range_m", 0.1, 10000, c.max_range_m);

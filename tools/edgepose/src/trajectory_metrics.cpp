@@ -91,7 +91,9 @@ core::Result<TrajectoryErrors> evaluate_trajectory(const Trajectory& est, const 
   for (std::size_t i = 1; i < gt.size(); ++i) {
     const Eigen::Vector3d truth = gt[i].translation() - gt[i - 1].translation();
     if (truth.norm() <= kStepM) continue;
-    if ((est[i].translation() - est[i - 1].translation()).dot(truth.normalized()) < -kStepM) ++e.backward_steps;
+    const double along = (est[i].translation() - est[i - 1].translation()).dot(truth.normalized());
+    if (along < -kStepM) ++e.backward_steps;
+    if (along < 0.5 * truth.norm()) ++e.stalled_steps;
   }
 
   // KITTI devkit relative errors: from every 10th frame, the segment that first reaches each length.

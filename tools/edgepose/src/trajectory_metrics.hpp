@@ -27,6 +27,9 @@ struct TrajectoryErrors {
   /// Steps where the estimate moved against the true direction of travel (the true step over
   /// 1 cm, the estimate's component along it below -1 cm): an odometry that "jumps backwards".
   std::size_t backward_steps = 0;
+  /// Steps where the estimate covered less than half the true step along it (the true step
+  /// over 1 cm; backward steps included): an odometry that "stands still" while the vehicle flies.
+  std::size_t stalled_steps = 0;
   std::vector<double> segment_lengths_m;  ///< those the relative errors averaged over
 };
 

@@ -53,6 +53,18 @@ class LidarOdometry {
     /// sweeps unflagged and 6 backward steps, 0.008 left 17 and 5; six mixed seeds 0.025 %
     /// either way.
     double prior_degeneracy_threshold = 0.008;
+    /// The prior's innovation gate: along a direction scoring below prior_gate_constraint,
+    /// the registration may move the sensor at most prior_gate_m from the prior's prediction;
+    /// beyond it the pose is moved back to the gate and the direction reported degenerate.
+    /// Set it to about 3 sigma of the prior's per-sweep position error (the simulated flight
+    /// controller's: 1 cm per axis). Larger moves there are slides on a constraint that is not
+    /// there (the featureless box's grazing floor normals ahead: 0.1-0.6 m in a sweep, seed 9),
+    /// not corrections. Clamped, not reset to the prior: a hard hold also stopped the
+    /// registration from correcting the prior's own drift on the mixed roadway. Four box seeds
+    /// and six mixed seeds scored the same from 0.02 to 0.08 m, 0.01 m cost the mixed roadway
+    /// 0.025 -> 0.064 %; in 15 sweeps of box seed 9, 0.05 m let 3 % ATE through (docs/lidar-odometry.md).
+    double prior_gate_constraint = 0.03;
+    double prior_gate_m = 0.03;
     double kernel_scale_m = 0.0;   ///< robust kernel width; 0: a third of the correspondence threshold (KISS-ICP)
     double map_sample_m = 0.1;     ///< a sweep is thinned to one point per cell of this size for the map
     /// And to this for registration: KISS-ICP's 1.5 alpha with alpha = max range / 100 (Vizzo
@@ -142,7 +154,10 @@ class LidarOdometry {
   void redeskew(const Vector6d& twist_per_s) noexcept;
   void gather_icp_points() noexcept;
   std::size_t add_to_map(const Eigen::Isometry3d& pose) noexcept;
-  IcpResult register_sweep(const Eigen::Isometry3d& initial, double threshold_m, bool external_prior) noexcept;
+  IcpResult register_sweep(const Eigen::Isometry3d& initial, double threshold_m, double degeneracy_threshold) noexcept;
+  /// The prior's innovation gate (Config::prior_gate_m): along weakly constrained directions,
+  /// moves the registered pose back to within the gate of the prior's prediction.
+  void gate_by_prior(IcpResult& icp, const Eigen::Isometry3d& predicted) const noexcept;
 
   Config config_;
   Capacity capacity_;
