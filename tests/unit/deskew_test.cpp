@@ -2,6 +2,8 @@
 // Deskew against the exact per-point exponential, and point times from the azimuth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -54,6 +56,30 @@ TEST(TimesFromAzimuth, AClockwiseQuarterTurnIsAQuarterOfTheSweep) {
   EXPECT_NEAR(times[3], 0.075, 1e-6);
   times_from_azimuth(points, 0.0, 0.1, SpinDirection::counter_clockwise, times);
   EXPECT_NEAR(times[3], 0.025, 1e-6);
+}
+
+// The azimuth is a polynomial atan2: within 2e-6 of the sweep of libm's in every octant and
+// on the axes and diagonals, where the octant reduction switches.
+TEST(TimesFromAzimuth, MatchesTheExactAzimuthAllRound) {
+  std::vector<Eigen::Vector3d> points;
+  for (int k = 0; k < 3600; ++k) {
+    const double a = -3.14159265358979 + k * 6.28318530717959 / 3600;
+    points.emplace_back(7 * std::cos(a), 7 * std::sin(a), 0.3);
+  }
+  for (const double x : {-1.0, 0.0, 1.0}) {
+    for (const double y : {-1.0, 0.0, 1.0}) points.emplace_back(x, y, 0);
+  }
+  const double start = 0.4;
+  std::vector<float> times(points.size());
+  times_from_azimuth(points, start, 1.0, SpinDirection::counter_clockwise, times);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    double turned = std::atan2(points[i].y(), points[i].x()) - start;
+    if (turned < 0) turned += 6.283185307179586;
+    const double exact = turned / 6.283185307179586;
+    // A point at the start azimuth may land on either end of the sweep.
+    const double error = std::min(std::abs(times[i] - exact), 1.0 - std::abs(times[i] - exact));
+    EXPECT_LT(error, 2e-6) << "point " << i << " at " << points[i].transpose();
+  }
 }
 
 }  // namespace

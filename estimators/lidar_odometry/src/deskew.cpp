@@ -9,6 +9,26 @@
 
 namespace edgepose::est {
 
+namespace {
+// atan2 within 1.1e-5 rad: Abramowitz & Stegun 4.4.49 on [0, 1] after reducing to one octant.
+// A point's time needs a ten-thousandth of a turn (here 2e-6), and libm's atan2 took 7 % of a
+// sweep's instructions.
+double azimuth(double y, double x) noexcept {
+  constexpr double kHalfPi = 1.5707963267948966;
+  constexpr double kPi = 3.141592653589793;
+  const double ax = std::abs(x);
+  const double ay = std::abs(y);
+  if (ax == 0 && ay == 0) return 0;
+  const bool steep = ay > ax;
+  const double t = steep ? ax / ay : ay / ax;
+  const double t2 = t * t;
+  double a = t * (0.9998660 + t2 * (-0.3302995 + t2 * (0.1801410 + t2 * (-0.0851330 + t2 * 0.0208351))));
+  if (steep) a = kHalfPi - a;
+  if (x < 0) a = kPi - a;
+  return y < 0 ? -a : a;
+}
+}  // namespace
+
 void deskew(std::span<Eigen::Vector3d> points, std::span<const float> times_s, const Vector6d& twist_per_s) noexcept {
   if (twist_per_s.isZero(0) || points.empty()) return;
   constexpr int kIntervals = 64;
@@ -36,7 +56,7 @@ void times_from_azimuth(std::span<const Eigen::Vector3d> points, double start, d
   const double sign = spin == SpinDirection::clockwise ? -1.0 : 1.0;
   for (std::size_t i = 0; i < points.size(); ++i) {
     // atan2 and start lie in [-pi, pi]: one turn added or taken brings it into [0, 2 pi).
-    double turned = sign * (std::atan2(points[i].y(), points[i].x()) - start);
+    double turned = sign * (azimuth(points[i].y(), points[i].x()) - start);
     if (turned < 0) turned += kTwoPi;
     if (turned >= kTwoPi) turned -= kTwoPi;
     times_s[i] = static_cast<float>(turned / kTwoPi * period_s);
