@@ -31,7 +31,9 @@ ScanNormals::ScanNormals(const Config& config, std::size_t max_points)
       cell_of_point_(max_points),
       cell_start_(max_points + 1),
       cell_fill_(max_points),
-      sorted_(max_points),
+      sorted_x_(max_points + 3),  // a four-lane load from the last point stays inside
+      sorted_y_(max_points + 3),
+      sorted_z_(max_points + 3),
       cell_key_(max_points) {}
 
 void ScanNormals::compute(std::span<const Eigen::Vector3d> points, std::vector<Eigen::Vector3f>& normals) noexcept {
@@ -42,7 +44,7 @@ void ScanNormals::compute(std::span<const Eigen::Vector3d> points, std::vector<E
 }
 
 void ScanNormals::index(std::span<const Eigen::Vector3d> points) noexcept {
-  points_ = points.first(std::min(points.size(), sorted_.size()));  // beyond capacity: no normal
+  points_ = points.first(std::min(points.size(), cell_of_point_.size()));  // beyond capacity: no normal
   index_.clear(points_.size());  // at most one cell per point
   const double inv = 1.0 / cell_m_;
   std::size_t cells = 0;
@@ -65,7 +67,10 @@ void ScanNormals::index(std::span<const Eigen::Vector3d> points) noexcept {
   }
   for (std::size_t i = 0; i < points_.size(); ++i) {
     const auto c = static_cast<std::size_t>(cell_of_point_[i]);
-    sorted_[static_cast<std::size_t>(cell_start_[c] + cell_fill_[c]++)] = points_[i];
+    const auto k = static_cast<std::size_t>(cell_start_[c] + cell_fill_[c]++);
+    sorted_x_[k] = static_cast<float>(points_[i].x());
+    sorted_y_[k] = static_cast<float>(points_[i].y());
+    sorted_z_[k] = static_cast<float>(points_[i].z());
   }
 }
 
@@ -78,26 +83,34 @@ Eigen::Vector3f ScanNormals::normal_at(std::size_t i) const noexcept {
   const int reach = std::min(static_cast<int>(std::ceil(radius * inv - 1e-9)), NeighbourCells::kMaxReach);
   const VoxelKey home = cell_key_[static_cast<std::size_t>(cell_of_point_[i])];
   // Moments about p itself: the fitted plane passes near the point it is used for. The six
-  // distinct second moments are summed as scalars (the matrix is symmetric).
-  double sx = 0, sy = 0, sz = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
-  int count = 0;
+  // distinct second moments are summed as scalars (the matrix is symmetric), four points at a
+  // time in float lanes (SSE2 / NEON); lanes past a cell's end are masked out.
+  using Lanes = Eigen::Array4f;
+  using Load = Eigen::Map<const Lanes, Eigen::Unaligned>;
+  const Lanes lane(0, 1, 2, 3);
+  const Eigen::Vector3f pf = p.cast<float>();
+  const auto radius_sq_f = static_cast<float>(radius_sq);
+  Lanes sx = Lanes::Zero(), sy = sx, sz = sx, xx = sx, xy = sx, xz = sx, yy = sx, yz = sx, zz = sx, n = sx;
   const NeighbourCells cells(p * inv - home.cast<double>(), cell_m_, reach, radius_sq);
   cells.for_each(radius_sq, [&](const VoxelKey& offset) {
     const std::int32_t c = index_.find(home + offset);
     if (c == VoxelHashIndex::kNone) return;
     const auto cu = static_cast<std::size_t>(c);
     const auto end = static_cast<std::size_t>(cell_start_[cu + 1]);
-    for (auto k = static_cast<std::size_t>(cell_start_[cu]); k < end; ++k) {
-      const double dx = sorted_[k].x() - p.x(), dy = sorted_[k].y() - p.y(), dz = sorted_[k].z() - p.z();
-      if (dx * dx + dy * dy + dz * dz > radius_sq) continue;
-      sx += dx, sy += dy, sz += dz;
-      xx += dx * dx, xy += dx * dy, xz += dx * dz, yy += dy * dy, yz += dy * dz, zz += dz * dz;
-      ++count;
+    for (auto k = static_cast<std::size_t>(cell_start_[cu]); k < end; k += 4) {
+      const Lanes dx = Load(&sorted_x_[k]) - pf.x(), dy = Load(&sorted_y_[k]) - pf.y(), dz = Load(&sorted_z_[k]) - pf.z();
+      const Lanes in = (dx * dx + dy * dy + dz * dz <= radius_sq_f && lane < static_cast<float>(end - k))
+                           .select(Lanes::Ones(), Lanes::Zero());
+      const Lanes wx = in * dx, wy = in * dy, wz = in * dz;
+      sx += wx, sy += wy, sz += wz;
+      xx += wx * dx, xy += wx * dy, xz += wx * dz, yy += wy * dy, yz += wy * dz, zz += wz * dz;
+      n += in;
     }
   });
-  const Eigen::Vector3d sum(sx, sy, sz);
+  const double count = n.sum();
+  const Eigen::Vector3d sum(sx.sum(), sy.sum(), sz.sum());
   Eigen::Matrix3d sum_sq;
-  sum_sq << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+  sum_sq << xx.sum(), xy.sum(), xz.sum(), xy.sum(), yy.sum(), yz.sum(), xz.sum(), yz.sum(), zz.sum();
   if (count < config_.min_points) return Eigen::Vector3f::Zero();
   const Eigen::Vector3d mean = sum / count;
   Eigen::Vector3d normal;

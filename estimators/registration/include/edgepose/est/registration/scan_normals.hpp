@@ -53,8 +53,11 @@ class ScanNormals {
   VoxelHashIndex index_;
   std::vector<std::int32_t> cell_of_point_;
   std::vector<std::int32_t> cell_start_;   // counting sort: the points of cell c are
-  std::vector<std::int32_t> cell_fill_;    // sorted_[cell_start_[c] .. + count)
-  std::vector<Eigen::Vector3d> sorted_;    // the points in cell order: a neighbourhood is read in runs
+  std::vector<std::int32_t> cell_fill_;    // sorted_*_[cell_start_[c] .. + count)
+  // The points in cell order, one array per coordinate: a neighbourhood is read in runs.
+  std::vector<float> sorted_x_;
+  std::vector<float> sorted_y_;
+  std::vector<float> sorted_z_;
   std::vector<VoxelKey> cell_key_;
 };
 
