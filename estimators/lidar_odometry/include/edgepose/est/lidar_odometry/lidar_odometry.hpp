@@ -56,17 +56,20 @@ class LidarOdometry {
     /// The prior's innovation gate: along a direction scoring below prior_gate_constraint,
     /// the registration may move the sensor at most prior_gate_m from the prior's prediction;
     /// beyond it the pose is moved back to the gate and the direction reported degenerate.
-    /// Set it to about 3 sigma of the prior's per-sweep position error (the simulated flight
+    /// Set it to about 2 sigma of the prior's per-sweep position error (the simulated flight
     /// controller's: 1 cm per axis). Larger moves there are slides on a constraint that is not
     /// there (the featureless box's grazing floor normals ahead: 0.1-0.6 m in a sweep, seed 9),
     /// not corrections. Clamped, not reset to the prior: a hard hold also stopped the
-    /// registration from correcting the prior's own drift on the mixed roadway. Four box seeds
-    /// and six mixed seeds scored the same from 0.02 to 0.08 m, 0.01 m cost the mixed roadway
-    /// 0.025 -> 0.064 %; in 15 sweeps of box seed 9, 0.05 m let 3 % ATE through (docs/lidar-odometry.md).
-    double prior_gate_constraint = 0.03;
-    double prior_gate_m = 0.03;
+    /// registration from correcting the prior's own drift on the mixed roadway. 0.06 / 0.02 m
+    /// since the 0.15 m map sample, which lifts the box's axis above 0.03; at 0.03 / 0.03 m
+    /// 15 sweeps of box seed 9 scored 2.9 % against the prior's 1.67 % (docs/lidar-odometry.md).
+    double prior_gate_constraint = 0.06;
+    double prior_gate_m = 0.02;
     double kernel_scale_m = 0.0;   ///< robust kernel width; 0: a third of the correspondence threshold (KISS-ICP)
-    double map_sample_m = 0.1;     ///< a sweep is thinned to one point per cell of this size for the map
+    /// A sweep is thinned to one point per cell of this size for the map: as fine as the map
+    /// keeps its points (map_spacing_m). 0.1 m cost 18 % more instructions for the same scores
+    /// (six mixed seeds 0.028 % against 0.027 %; docs/lidar-odometry.md).
+    double map_sample_m = 0.15;
     /// And to this for registration: KISS-ICP's 1.5 alpha with alpha = max range / 100 (Vizzo
     /// et al. 2023, Sec. III-B). Against 0.3 m: six mixed seeds 0.142 -> 0.028 % (far structure
     /// weighs more evenly against the near walls), features 0.018 -> 0.022 %, 18 % fewer
