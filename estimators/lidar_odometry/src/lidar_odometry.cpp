@@ -184,7 +184,7 @@ void LidarOdometry::gate_by_prior(IcpResult& icp, const Eigen::Isometry3d& predi
     const double excess = moved - std::clamp(moved, -config_.prior_gate_m, config_.prior_gate_m);
     if (excess == 0) continue;
     icp.T_map_source.translation() -= excess * d;
-    // Along it the pose is now the prior's: reported (and its variance) as degenerate.
+    // Along it the pose now rests on the prior: reported (and its variance) as degenerate.
     icp.degeneracy.degenerate_count = std::max(icp.degeneracy.degenerate_count, i + 1);
   }
 }
