@@ -77,6 +77,18 @@ TEST(VoxelHashIndex, ASizedClearHoldsAtMostWhatItExpects) {
   for (int i = 0; i < 1000; ++i) ASSERT_TRUE(index.insert(VoxelKey(i, 0, 1), i));
 }
 
+TEST(VoxelHashIndex, KeysAreExactWithinAMillionVoxelsEachWay) {
+  // The index packs 21 bits per axis: keys that differ only in sign, or at the ends of the
+  // range, must stay apart.
+  constexpr int kEnd = (1 << 20) - 1;
+  const std::vector<VoxelKey> keys{{0, 0, 0},       {-1, 0, 0},       {0, -1, 0},      {0, 0, -1},
+                                   {kEnd, 0, 0},    {-kEnd - 1, 0, 0}, {0, kEnd, -kEnd}, {0, -kEnd, kEnd},
+                                   {kEnd, kEnd, kEnd}, {-kEnd - 1, -kEnd - 1, -kEnd - 1}, {1, 1, -1}, {-1, -1, 1}};
+  VoxelHashIndex index(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) ASSERT_TRUE(index.insert(keys[i], static_cast<std::int32_t>(i))) << i;
+  for (std::size_t i = 0; i < keys.size(); ++i) EXPECT_EQ(index.find(keys[i]), static_cast<std::int32_t>(i)) << i;
+}
+
 TEST(IterationCycle, SeesTheEstimateComeBackAndStopsAtTheCyclesMean) {
   const Eigen::Isometry3d start = se3_exp((Vector6d() << 10, -4, 1, 0.1, 0.2, 1.5).finished());
   Vector6d a = Vector6d::Zero(), b = Vector6d::Zero();
@@ -148,6 +160,44 @@ TEST(VoxelMap, NearestIsTheTrueNearestWithinRange) {
   }
   map.evict_far_from(Eigen::Vector3d(1000, 0, 0));
   EXPECT_EQ(map.voxel_count(), 0U);
+}
+
+TEST(VoxelMap, ItsIndexGrowsWithTheMapAndEvictionKeepsTheRest) {
+  // 3000 voxels added in batches: the index starts with room for 1024 and must grow as the
+  // map fills, within its capacity, losing none.
+  VoxelMap map({1.0, 2, 20.0}, 3500);  // voxels of 1 m, evicted beyond 20 m
+  std::vector<Eigen::Vector3d> batch;
+  for (int x = 0; x < 60; ++x) {
+    batch.clear();
+    for (int y = 0; y < 50; ++y) batch.emplace_back(x + 0.5, y + 0.5, 0.5);
+    ASSERT_EQ(map.add(batch), 0U);
+  }
+  ASSERT_EQ(map.voxel_count(), 3000U);
+  for (int x = 0; x < 60; ++x) {
+    for (int y = 0; y < 50; ++y) ASSERT_GE(map.voxel_at({x + 0.5, y + 0.5, 0.5}), 0) << x << " " << y;
+  }
+  // Past its capacity a new voxel is dropped and counted.
+  batch.clear();
+  for (int y = 0; y < 600; ++y) batch.emplace_back(-0.5, y + 0.5, 0.5);
+  EXPECT_EQ(map.add(batch), 100U);
+  EXPECT_EQ(map.voxel_count(), 3500U);
+  // Evicting beyond 20 m of (0, 25, 0.5) by voxel centre leaves x <= 19 (within 20 m of the
+  // centre line at y = 25 for some y) and nothing else; every voxel kept is still found.
+  map.evict_far_from({0.0, 25.0, 0.5});
+  std::size_t kept = 0;
+  for (int x = -1; x < 60; ++x) {
+    for (int y = 0; y < 600; ++y) {
+      const Eigen::Vector3d centre(x + 0.5, y + 0.5, 0.5);
+      const bool inside = (centre - Eigen::Vector3d(0.0, 25.0, 0.5)).norm() <= 20.0;
+      const bool held = (x >= 0 && y < 50) || (x == -1 && y < 500);
+      EXPECT_EQ(map.voxel_at(centre) >= 0, inside && held) << x << " " << y;
+      kept += inside && held ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(map.voxel_count(), kept);
+  VoxelMap::Neighbour nn;
+  EXPECT_TRUE(map.nearest({10.4, 25.4, 0.5}, 0.5, nn));
+  EXPECT_NEAR(nn.point.x(), 10.5, 1e-12);
 }
 
 TEST(VoxelMap, NoOtherPointIsNearerThanTheSearchsBound) {

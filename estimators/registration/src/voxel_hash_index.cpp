@@ -13,7 +13,7 @@ std::size_t table_size(std::size_t n) { return std::bit_ceil(std::max<std::size_
 
 VoxelHashIndex::VoxelHashIndex(std::size_t max_entries) : max_entries_(max_entries), limit_(max_entries) {
   const std::size_t table = table_size(max_entries);
-  table_.assign(table, Entry{VoxelKey::Zero(), kNone, 0});
+  table_.assign(table, Entry{0, kNone, 0});
   mask_ = table - 1;
 }
 

@@ -14,6 +14,8 @@ namespace edgepose::est {
 
 namespace {
 constexpr int kMinShapePoints = 5;
+// The smallest room the index is sized for (it grows by doubling as voxels are added).
+constexpr std::size_t kMinIndexRoom = 1024;
 // NDT covariances are regularised so the smallest eigenvalue is at least this fraction of the
 // largest (Magnusson 2009, Sec. 6.2), keeping a flat cell's information finite.
 constexpr double kNdtMinEigenRatio = 0.01;
@@ -30,6 +32,7 @@ VoxelMap::VoxelMap(const Config& config, std::size_t max_voxels)
       ranges_(points_.size(), 0.0f),
       shapes_(max_voxels),
       shape_version_(max_voxels, 0) {
+  rebuild_index(0);
   changed();
 }
 
@@ -39,8 +42,8 @@ void VoxelMap::changed() noexcept {
 }
 
 void VoxelMap::clear() noexcept {
-  index_.clear();
   records_used_ = 0;
+  rebuild_index(0);
   changed();
 }
 
@@ -57,6 +60,7 @@ std::size_t VoxelMap::add(std::span<const Eigen::Vector3d> points, std::span<con
         ++dropped;
         continue;
       }
+      if (records_used_ == index_.limit()) rebuild_index(2 * records_used_);  // grows within its table
       slot = static_cast<std::int32_t>(records_used_++);
       index_.insert(key, slot);
       records_[static_cast<std::size_t>(slot)] = {key, 0, 0};
@@ -99,32 +103,39 @@ bool VoxelMap::accepts(const Eigen::Vector3d& q, float range) const noexcept {
 
 void VoxelMap::evict_far_from(const Eigen::Vector3d& center) noexcept {
   const double max_sq = config_.max_distance_m * config_.max_distance_m;
-  const auto per_voxel = static_cast<std::size_t>(config_.max_points_per_voxel);
-  std::size_t kept = 0;
+  // Distance from the voxel's centre, which its key gives, so the test reads the records
+  // alone (20 bytes each, in a row), not a point 600 bytes apart per voxel.
+  const Eigen::Vector3d c = center * inv_voxel_ - Eigen::Vector3d::Constant(0.5);
+  const double max_sq_cells = max_sq * inv_voxel_ * inv_voxel_;
   bool moved = false;
-  for (std::size_t i = 0; i < records_used_; ++i) {
-    const Record& r = records_[i];
-    if ((points_[i * per_voxel] - center).squaredNorm() > max_sq) {
-      moved = true;
+  for (std::size_t i = 0; i < records_used_;) {
+    if ((records_[i].key.cast<double>() - c).squaredNorm() <= max_sq_cells) {
+      ++i;
       continue;
     }
-    if (kept != i) {
-      records_[kept] = r;
-      std::copy_n(&points_[i * per_voxel], r.count, &points_[kept * per_voxel]);
-      std::copy_n(&normals_[i * per_voxel], r.count, &normals_[kept * per_voxel]);
-      std::copy_n(&ranges_[i * per_voxel], r.count, &ranges_[kept * per_voxel]);
-    }
-    ++kept;
+    // The last record fills the hole: the order of records means nothing, and the map moves
+    // one voxel's points per eviction, not every voxel after it.
+    const std::size_t last = --records_used_;
+    if (i != last) move_record(last, i);
+    moved = true;
   }
-  records_used_ = kept;
   if (moved) {
-    rebuild_index();
+    rebuild_index(0);
     changed();
   }
 }
 
-void VoxelMap::rebuild_index() noexcept {
-  index_.clear();
+void VoxelMap::move_record(std::size_t from, std::size_t to) noexcept {
+  const auto per_voxel = static_cast<std::size_t>(config_.max_points_per_voxel);
+  const Record& r = records_[from];
+  std::copy_n(&points_[from * per_voxel], r.count, &points_[to * per_voxel]);
+  std::copy_n(&normals_[from * per_voxel], r.count, &normals_[to * per_voxel]);
+  std::copy_n(&ranges_[from * per_voxel], r.count, &ranges_[to * per_voxel]);
+  records_[to] = r;
+}
+
+void VoxelMap::rebuild_index(std::size_t room_for) noexcept {
+  index_.clear(std::max({room_for, 2 * records_used_, kMinIndexRoom}));
   for (std::size_t i = 0; i < records_used_; ++i) index_.insert(records_[i].key, static_cast<std::int32_t>(i));
 }
 

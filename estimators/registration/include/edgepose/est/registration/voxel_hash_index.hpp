@@ -61,8 +61,17 @@ class VoxelHashIndex {
            (static_cast<std::size_t>(static_cast<std::uint32_t>(k.z())) * 83492791U);
   }
 
+  // The key in 64 bits, 21 per axis: coordinates count modulo 2^21 (+-1M voxels, +-157 km at
+  // 0.15 m). An entry is then 16 bytes, four to a cache line, and a probe compares once.
+  static std::uint64_t pack(const VoxelKey& k) noexcept {
+    constexpr std::uint64_t m = (std::uint64_t{1} << 21) - 1;
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.x())) & m) |
+           ((static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.y())) & m) << 21) |
+           ((static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.z())) & m) << 42);
+  }
+
   struct Entry {
-    VoxelKey key;
+    std::uint64_t key;
     std::int32_t slot;
     std::uint32_t generation;  // valid only when equal to generation_
   };
@@ -76,23 +85,25 @@ class VoxelHashIndex {
 
 // Inline: the probe loops of every grid's hot path.
 inline std::int32_t VoxelHashIndex::find(const VoxelKey& key) const noexcept {
+  const std::uint64_t packed = pack(key);
   for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
     const Entry& e = table_[i];
     if (e.generation != generation_) return kNone;
-    if (e.key == key) return e.slot;
+    if (e.key == packed) return e.slot;
   }
 }
 
 inline bool VoxelHashIndex::insert(const VoxelKey& key, std::int32_t slot) noexcept {
   if (size_ >= limit_) return false;
+  const std::uint64_t packed = pack(key);
   for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
     Entry& e = table_[i];
     if (e.generation != generation_) {
-      e = {key, slot, generation_};
+      e = {packed, slot, generation_};
       ++size_;
       return true;
     }
-    if (e.key == key) return false;
+    if (e.key == packed) return false;
   }
 }
 

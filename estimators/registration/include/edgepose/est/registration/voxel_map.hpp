@@ -38,7 +38,8 @@ class VoxelMap {
   /// Whether add() would store a point at `q` measured at `range` now (later points of the
   /// same add() may fill its voxel first): lets a caller skip work on points the map ignores.
   bool accepts(const Eigen::Vector3d& q, float range) const noexcept;
-  /// Forgets voxels farther than max_distance_m from `center` (rebuilds the index in place).
+  /// Forgets voxels whose centre is farther than max_distance_m from `center` (rebuilds the
+  /// index in place).
   void evict_far_from(const Eigen::Vector3d& center) noexcept;
 
   /// The closest map point to `q` within `max_distance_m`, searched in the 3x3x3 voxels
@@ -87,8 +88,14 @@ class VoxelMap {
     int count = 0;
     int farthest = 0;  ///< index of the point measured at the longest range
   };
-  void rebuild_index() noexcept;
+  /// Indexes the records afresh, with room for `room_for` voxels (at least twice those held)
+  /// and no more than the capacity. The index probes only a table sized for that room, not for
+  /// max_voxels: a map of 7k voxels in a 30k-voxel capacity then hashes into 512 kB, not
+  /// 1 MB.
+  void rebuild_index(std::size_t room_for) noexcept;
   void changed() noexcept;  ///< takes a new version_
+  /// Moves voxel record `from` and its points into record `to`.
+  void move_record(std::size_t from, std::size_t to) noexcept;
   /// Fills `out` with point i of voxel record `slot` (kNone: nothing found, false) and the
   /// bound on every other point.
   bool finish(std::int32_t slot, int i, double distance_sq, double others_beyond_sq, Neighbour& out) const noexcept;
