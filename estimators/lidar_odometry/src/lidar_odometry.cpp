@@ -142,6 +142,7 @@ std::size_t LidarOdometry::add_to_map(const Eigen::Isometry3d& pose) noexcept {
   ws_.normals.clear();
   const Eigen::Matrix3f R = pose.linear().cast<float>();
   for (std::size_t i = 0; i < ws_.map_points.size(); ++i) {
+    if (i + kPrefetchAhead < ws_.map_points.size()) map_.prefetch(pose * ws_.map_points[i + kPrefetchAhead]);
     const Eigen::Vector3d world = pose * ws_.map_points[i];
     const auto range = static_cast<float>(ws_.map_points[i].norm());
     // Only what the map would store goes on (most of a sweep repeats what it holds), and

@@ -49,6 +49,7 @@ void ScanNormals::index(std::span<const Eigen::Vector3d> points) noexcept {
   const double inv = 1.0 / cell_m_;
   std::size_t cells = 0;
   for (std::size_t i = 0; i < points_.size(); ++i) {
+    if (i + kPrefetchAhead < points_.size()) index_.prefetch(voxel_of(points_[i + kPrefetchAhead], inv));
     const VoxelKey k = voxel_of(points_[i], inv);
     std::int32_t c = index_.find(k);
     if (c == VoxelHashIndex::kNone) {

@@ -14,6 +14,7 @@ VoxelGrid::Counts VoxelGrid::select(std::span<const Eigen::Vector3d> in, double 
   index_.clear(in.size());  // at most one voxel per point
   const double inv = 1.0 / voxel_m;
   for (std::size_t i = 0; i < in.size(); ++i) {
+    if (i + kPrefetchAhead < in.size()) index_.prefetch(voxel_of(in[i + kPrefetchAhead], inv));
     const VoxelKey key = voxel_of(in[i], inv);
     // One probe: insert() refuses a key it holds. Once full, a known key is no drop.
     const bool room = kept.size() < kept.capacity() && index_.size() < index_.limit();

@@ -29,6 +29,10 @@ inline VoxelKey voxel_of(const Eigen::Vector3d& p, double inv_size) noexcept {
   return {floor_to_int(p.x() * inv_size), floor_to_int(p.y() * inv_size), floor_to_int(p.z() * inv_size)};
 }
 
+/// How many points ahead a loop over a sweep prefetches their index entries: enough to
+/// overlap a memory access (~100 ns) with the probes before it (~10 ns each).
+inline constexpr std::size_t kPrefetchAhead = 8;
+
 class VoxelHashIndex {
  public:
   static constexpr std::int32_t kNone = -1;
@@ -45,6 +49,9 @@ class VoxelHashIndex {
   void clear() noexcept { clear(max_entries_); }
   /// The slot stored for `key`, or kNone.
   std::int32_t find(const VoxelKey& key) const noexcept;
+  /// Asks the cache for the entry `key` would start probing at, ahead of its find() or
+  /// insert(): a probe of a table larger than the cache otherwise waits on memory.
+  void prefetch(const VoxelKey& key) const noexcept { __builtin_prefetch(&table_[hash(key) & mask_]); }
   /// Stores `slot` for a new key. Returns false when the key exists already or the index is
   /// full (limit() reached): the caller counts the drop.
   bool insert(const VoxelKey& key, std::int32_t slot) noexcept;

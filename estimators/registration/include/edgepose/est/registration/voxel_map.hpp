@@ -38,6 +38,8 @@ class VoxelMap {
   /// Whether add() would store a point at `q` measured at `range` now (later points of the
   /// same add() may fill its voxel first): lets a caller skip work on points the map ignores.
   bool accepts(const Eigen::Vector3d& q, float range) const noexcept;
+  /// Prefetches the index entry of q's voxel, ahead of a lookup there (accepts(), nearest()).
+  void prefetch(const Eigen::Vector3d& q) const noexcept { index_.prefetch(voxel_of(q, inv_voxel_)); }
   /// Forgets voxels whose centre is farther than max_distance_m from `center` (rebuilds the
   /// index in place).
   void evict_far_from(const Eigen::Vector3d& center) noexcept;
