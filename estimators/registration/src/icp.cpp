@@ -56,6 +56,7 @@ void accumulate(std::span<const Eigen::Vector3d> source, std::span<const Eigen::
                 NearestCache* cache, Accumulator& acc) {
   VoxelMap::Neighbour nn;
   for (std::size_t i = 0; i < source.size(); ++i) {
+    if (i + kPrefetchAhead < source.size()) map.prefetch(T * source[i + kPrefetchAhead]);
     const Eigen::Vector3d p = T * source[i];
     if (config.method == IcpMethod::ndt) {
       const std::int32_t cell = map.voxel_at(p);
