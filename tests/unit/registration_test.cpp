@@ -134,10 +134,12 @@ TEST(VoxelGrid, KeepsOnePointPerVoxelAndDropsIsolatedOnes) {
 }
 
 // n points uniform in the cube [-half, half]^3.
+// Float-representable points: the map stores its points in float, so a brute-force search
+// over these compares the same values the map's search does.
 std::vector<Eigen::Vector3d> uniform_cloud(std::mt19937& rng, double half, int n) {
-  std::uniform_real_distribution<double> u(-half, half);
+  std::uniform_real_distribution<float> u(static_cast<float>(-half), static_cast<float>(half));
   std::vector<Eigen::Vector3d> pts;
-  for (int i = 0; i < n; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  for (int i = 0; i < n; ++i) pts.push_back(Eigen::Vector3f(u(rng), u(rng), u(rng)).cast<double>());
   return pts;
 }
 
@@ -241,7 +243,7 @@ TEST(NearestCache, AnswersAsAFreshSearchWouldAndReusesMostSearches) {
       ASSERT_EQ(hit, map.nearest(queries[i], 0.4, fresh)) << it << " " << i;
       if (!hit) continue;
       EXPECT_EQ(cached.point, fresh.point);
-      EXPECT_EQ(cached.distance_sq, fresh.distance_sq);
+      EXPECT_DOUBLE_EQ(cached.distance_sq, fresh.distance_sq);  // the sums may round in another order
     }
   }
   EXPECT_EQ(cache.reuses() + cache.searches(), 8 * 300U);
@@ -259,7 +261,7 @@ TEST(NearestCache, AnswersAsAFreshSearchWouldAndReusesMostSearches) {
   cache.begin(map, 0.5);
   ASSERT_TRUE(cache.nearest(0, queries[0], nn));
   EXPECT_EQ(cache.searches(), 1U);
-  EXPECT_NEAR(nn.distance_sq, 1e-4, 1e-12);  // the point just added
+  EXPECT_NEAR(nn.distance_sq, 1e-4, 1e-8);  // the point just added (stored in float)
 }
 
 TEST(VoxelMap, APointBesideAKeptOneIsNotAddedUnlessItWasMeasuredNearer) {

@@ -27,9 +27,9 @@ VoxelMap::VoxelMap(const Config& config, std::size_t max_voxels)
       max_voxels_(max_voxels),
       index_(max_voxels),
       records_(max_voxels),
-      points_(max_voxels * static_cast<std::size_t>(config.max_points_per_voxel)),
-      normals_(points_.size(), Eigen::Vector3f::Zero()),
-      ranges_(points_.size(), 0.0f),
+      surfels_(max_voxels * static_cast<std::size_t>(config.max_points_per_voxel),
+               Surfel{Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()}),
+      ranges_(surfels_.size(), 0.0f),
       shapes_(max_voxels),
       shape_version_(max_voxels, 0) {
   rebuild_index(0);
@@ -71,8 +71,7 @@ std::size_t VoxelMap::add(std::span<const Eigen::Vector3d> points, std::span<con
     const int at = slot_for(r, base, p, range);
     if (at < 0) continue;
     if (at == r.count) ++r.count;
-    points_[base + static_cast<std::size_t>(at)] = p;
-    normals_[base + static_cast<std::size_t>(at)] = normals.empty() ? Eigen::Vector3f::Zero() : normals[i];
+    surfels_[base + static_cast<std::size_t>(at)] = {p.cast<float>(), normals.empty() ? Eigen::Vector3f::Zero() : normals[i]};
     ranges_[base + static_cast<std::size_t>(at)] = range;
     if (at == r.farthest || range > ranges_[base + static_cast<std::size_t>(r.farthest)]) {
       r.farthest = static_cast<int>(std::max_element(&ranges_[base], &ranges_[base] + r.count) - &ranges_[base]);
@@ -87,7 +86,7 @@ int VoxelMap::slot_for(const Record& r, std::size_t base, const Eigen::Vector3d&
     if (config_.min_spacing_m <= 0) return r.count;  // spacing off: no scan
     const double spacing_sq = config_.min_spacing_m * config_.min_spacing_m;
     for (int i = 0; i < r.count; ++i) {
-      if ((points_[base + static_cast<std::size_t>(i)] - q).squaredNorm() < spacing_sq) return -1;
+      if ((surfels_[base + static_cast<std::size_t>(i)].point.cast<double>() - q).squaredNorm() < spacing_sq) return -1;
     }
     return r.count;
   }
@@ -128,8 +127,7 @@ void VoxelMap::evict_far_from(const Eigen::Vector3d& center) noexcept {
 void VoxelMap::move_record(std::size_t from, std::size_t to) noexcept {
   const auto per_voxel = static_cast<std::size_t>(config_.max_points_per_voxel);
   const Record& r = records_[from];
-  std::copy_n(&points_[from * per_voxel], r.count, &points_[to * per_voxel]);
-  std::copy_n(&normals_[from * per_voxel], r.count, &normals_[to * per_voxel]);
+  std::copy_n(&surfels_[from * per_voxel], r.count, &surfels_[to * per_voxel]);
   std::copy_n(&ranges_[from * per_voxel], r.count, &ranges_[to * per_voxel]);
   records_[to] = r;
 }
@@ -155,9 +153,9 @@ bool VoxelMap::nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbou
   int best_i = 0;
   const auto scan = [&](std::int32_t slot) {
     const Record& r = records_[static_cast<std::size_t>(slot)];
-    const Eigen::Vector3d* pts = points_of(static_cast<std::size_t>(slot));
+    const Surfel* own = surfels_of(static_cast<std::size_t>(slot));
     for (int i = 0; i < r.count; ++i) {
-      const double d = (pts[i] - q).squaredNorm();
+      const double d = (own[i].point.cast<double>() - q).squaredNorm();
       if (d < best) {
         if (best_slot != VoxelHashIndex::kNone) second = best;
         best = d;
@@ -191,8 +189,8 @@ bool VoxelMap::finish(std::int32_t slot, int i, double distance_sq, double other
   if (slot == VoxelHashIndex::kNone) return false;
   const std::size_t at = static_cast<std::size_t>(slot) * static_cast<std::size_t>(config_.max_points_per_voxel) +
                          static_cast<std::size_t>(i);
-  out.point = points_[at];
-  out.normal = normals_[at].cast<double>();
+  out.point = surfels_[at].point.cast<double>();
+  out.normal = surfels_[at].normal.cast<double>();
   out.voxel = slot;
   out.distance_sq = distance_sq;
   return true;
@@ -207,9 +205,9 @@ VoxelMap::Moments VoxelMap::moments_around(const VoxelKey& key, const Eigen::Vec
     const std::int32_t slot = index_.find(key + offset);
     if (slot == VoxelHashIndex::kNone) return;
     const Record& r = records_[static_cast<std::size_t>(slot)];
-    const Eigen::Vector3d* pts = points_of(static_cast<std::size_t>(slot));
+    const Surfel* own = surfels_of(static_cast<std::size_t>(slot));
     for (int i = 0; i < r.count; ++i) {
-      const Eigen::Vector3d d = pts[i] - origin;
+      const Eigen::Vector3d d = own[i].point.cast<double>() - origin;
       if (d.squaredNorm() > radius_sq) continue;
       m.sum += d;
       m.sum_sq.noalias() += d * d.transpose();
@@ -237,9 +235,9 @@ const VoxelMap::Shape& VoxelMap::shape(std::int32_t voxel) const noexcept {
   s = Shape{};
   const Record& r = records_[v];
   if (r.count == 0) return s;
-  const Eigen::Vector3d* own = points_of(v);
+  const Surfel* own = surfels_of(v);
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  for (int i = 0; i < r.count; ++i) center += own[i];
+  for (int i = 0; i < r.count; ++i) center += own[i].point.cast<double>();
   center /= r.count;
   // Moments of the neighbourhood's points within one voxel size of the centroid.
   const double radius = config_.normal_radius_m > 0 ? std::min(config_.normal_radius_m, config_.voxel_m) : config_.voxel_m;

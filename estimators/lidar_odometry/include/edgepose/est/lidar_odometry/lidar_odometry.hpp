@@ -91,7 +91,7 @@ class LidarOdometry {
   /// Sizes fixed at construction (from the board file's capacities).
   struct Capacity {
     std::size_t max_points = 131072;  ///< points per sweep; more are dropped and counted
-    std::size_t max_map_voxels = 30000;  ///< x max_points_per_voxel x 24 bytes of map
+    std::size_t max_map_voxels = 30000;  ///< x max_points_per_voxel x 28 bytes of map (a float point, normal and range each)
   };
 
   /// An external motion prior for the next sweep (IMU / attitude integration): the motion of

@@ -113,8 +113,15 @@ class VoxelMap {
     Eigen::Matrix3d covariance() const noexcept;  ///< needs n >= 2
   };
   Moments moments_around(const VoxelKey& key, const Eigen::Vector3d& origin, double radius_m) const noexcept;
-  const Eigen::Vector3d* points_of(std::size_t record) const noexcept {
-    return &points_[record * static_cast<std::size_t>(config_.max_points_per_voxel)];
+  /// A stored point with its normal, in float: 24 bytes, so a search that finds the point
+  /// has its normal in the same or the next cache line (1 mm resolution to 8 km from the
+  /// map's origin; distances are taken in double from these values).
+  struct Surfel {
+    Eigen::Vector3f point;
+    Eigen::Vector3f normal;  ///< zero: none
+  };
+  const Surfel* surfels_of(std::size_t record) const noexcept {
+    return &surfels_[record * static_cast<std::size_t>(config_.max_points_per_voxel)];
   }
 
   Config config_;
@@ -122,9 +129,8 @@ class VoxelMap {
   std::size_t max_voxels_;
   VoxelHashIndex index_;
   std::vector<Record> records_;
-  std::vector<Eigen::Vector3d> points_;  // max_voxels * max_points_per_voxel
-  std::vector<Eigen::Vector3f> normals_; // one per point slot
-  std::vector<float> ranges_;            // one per point slot
+  std::vector<Surfel> surfels_;  // max_voxels * max_points_per_voxel
+  std::vector<float> ranges_;     // one per surfel
   mutable std::vector<Shape> shapes_;
   mutable std::vector<std::uint64_t> shape_version_;  // map version each shape was computed at
   std::uint64_t version_ = 0;                          // set by the constructor and every change
