@@ -30,8 +30,11 @@ class LidarOdometry {
     Mode mode = Mode::frame_to_map;
     /// No normal agreement test: on the simulated roadways it changed nothing measurable
     /// (six mixed seeds 0.142 % either way, features 0.018 %) and fitting the registration
-    /// sample's normals for it was a third of all work (docs/lidar-odometry.md).
-    IcpConfig icp{.normal_agreement_cos = 0.0};
+    /// sample's normals for it was a third of all work (docs/lidar-odometry.md). Converged at
+    /// a 0.5 mm step, not 0.1: half the sweeps register twice (after the second deskew), and
+    /// both took 7 Gauss-Newton steps on average, the last ones creeping along the roadway's
+    /// axis. 4.4 % fewer instructions, accuracy unchanged (six mixed seeds 0.027 %).
+    IcpConfig icp{.convergence_step = 5e-4, .normal_agreement_cos = 0.0};
     double min_range_m = 0.5;     ///< closer returns are the drone itself or rotor wash
     double max_range_m = 40.0;
     /// Box around the sensor to drop (the airframe), in the lidar frame; empty when min >= max.
