@@ -48,9 +48,9 @@ void ScanNormals::index(std::span<const Eigen::Vector3d> points) noexcept {
   index_.clear(points_.size());  // at most one cell per point
   const double inv = 1.0 / cell_m_;
   std::size_t cells = 0;
+  PrefetchedVoxels voxels(points_, inv, index_);
   for (std::size_t i = 0; i < points_.size(); ++i) {
-    if (i + kPrefetchAhead < points_.size()) index_.prefetch(voxel_of(points_[i + kPrefetchAhead], inv));
-    const VoxelKey k = voxel_of(points_[i], inv);
+    const VoxelKey k = voxels.next(i);
     std::int32_t c = index_.find(k);
     if (c == VoxelHashIndex::kNone) {
       c = static_cast<std::int32_t>(cells);

@@ -13,9 +13,9 @@ VoxelGrid::Counts VoxelGrid::select(std::span<const Eigen::Vector3d> in, double 
   kept.clear();
   index_.clear(in.size());  // at most one voxel per point
   const double inv = 1.0 / voxel_m;
+  PrefetchedVoxels voxels(in, inv, index_);
   for (std::size_t i = 0; i < in.size(); ++i) {
-    if (i + kPrefetchAhead < in.size()) index_.prefetch(voxel_of(in[i + kPrefetchAhead], inv));
-    const VoxelKey key = voxel_of(in[i], inv);
+    const VoxelKey key = voxels.next(i);
     // One probe: insert() refuses a key it holds. Once full, a known key is no drop.
     const bool room = kept.size() < kept.capacity() && index_.size() < index_.limit();
     if (room ? !index_.insert(key, static_cast<std::int32_t>(kept.size())) : index_.find(key) != VoxelHashIndex::kNone) continue;

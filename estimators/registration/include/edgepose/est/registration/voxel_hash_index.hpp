@@ -4,8 +4,11 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace edgepose::est {
@@ -113,5 +116,34 @@ inline bool VoxelHashIndex::insert(const VoxelKey& key, std::int32_t slot) noexc
     if (e.key == packed) return false;
   }
 }
+
+/// The voxels of a run of points for a loop that probes an index with each in turn: every
+/// voxel is found once, kPrefetchAhead points before the loop wants it, and its index entry
+/// prefetched then.
+class PrefetchedVoxels {
+ public:
+  PrefetchedVoxels(std::span<const Eigen::Vector3d> points, double inv_size, const VoxelHashIndex& index) noexcept
+      : points_(points), inv_size_(inv_size), index_(index) {
+    ahead_.fill(VoxelKey::Zero());
+    for (std::size_t i = 0; i < std::min(points.size(), kPrefetchAhead); ++i) find(i);
+  }
+  /// The voxel of point i; for i = 0, 1, 2, ... in order.
+  VoxelKey next(std::size_t i) noexcept {
+    const VoxelKey key = ahead_[i % kPrefetchAhead];
+    if (i + kPrefetchAhead < points_.size()) find(i + kPrefetchAhead);
+    return key;
+  }
+
+ private:
+  void find(std::size_t i) noexcept {
+    VoxelKey& k = ahead_[i % kPrefetchAhead];
+    k = voxel_of(points_[i], inv_size_);
+    index_.prefetch(k);
+  }
+  std::span<const Eigen::Vector3d> points_;
+  double inv_size_;
+  const VoxelHashIndex& index_;
+  std::array<VoxelKey, kPrefetchAhead> ahead_;
+};
 
 }  // namespace edgepose::est
