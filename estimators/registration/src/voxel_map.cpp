@@ -32,7 +32,7 @@ VoxelMap::VoxelMap(const Config& config, std::size_t max_voxels)
       ranges_(surfels_.size(), 0.0f),
       shapes_(max_voxels),
       shape_version_(max_voxels, 0) {
-  rebuild_index(0);
+  rebuild_index();
   changed();
 }
 
@@ -43,7 +43,7 @@ void VoxelMap::changed() noexcept {
 
 void VoxelMap::clear() noexcept {
   records_used_ = 0;
-  rebuild_index(0);
+  rebuild_index();
   changed();
 }
 
@@ -60,7 +60,7 @@ std::size_t VoxelMap::add(std::span<const Eigen::Vector3d> points, std::span<con
         ++dropped;
         continue;
       }
-      if (records_used_ == index_.limit()) rebuild_index(2 * records_used_);  // grows within its table
+      if (records_used_ == index_.limit()) rebuild_index();  // full: twice the room, within its table
       slot = static_cast<std::int32_t>(records_used_++);
       index_.insert(key, slot);
       records_[static_cast<std::size_t>(slot)] = {key, 0, 0};
@@ -119,7 +119,7 @@ void VoxelMap::evict_far_from(const Eigen::Vector3d& center) noexcept {
     moved = true;
   }
   if (moved) {
-    rebuild_index(0);
+    rebuild_index();
     changed();
   }
 }
@@ -132,8 +132,8 @@ void VoxelMap::move_record(std::size_t from, std::size_t to) noexcept {
   records_[to] = r;
 }
 
-void VoxelMap::rebuild_index(std::size_t room_for) noexcept {
-  index_.clear(std::max({room_for, 2 * records_used_, kMinIndexRoom}));
+void VoxelMap::rebuild_index() noexcept {
+  index_.clear(std::max(2 * records_used_, kMinIndexRoom));
   for (std::size_t i = 0; i < records_used_; ++i) index_.insert(records_[i].key, static_cast<std::int32_t>(i));
 }
 

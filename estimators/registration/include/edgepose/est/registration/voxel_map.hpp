@@ -90,11 +90,11 @@ class VoxelMap {
     int count = 0;
     int farthest = 0;  ///< index of the point measured at the longest range
   };
-  /// Indexes the records afresh, with room for `room_for` voxels (at least twice those held)
-  /// and no more than the capacity. The index probes only a table sized for that room, not for
-  /// max_voxels: a map of 7k voxels in a 30k-voxel capacity then hashes into 512 kB, not
-  /// 1 MB.
-  void rebuild_index(std::size_t room_for) noexcept;
+  /// Indexes the records afresh, with room for twice the voxels held (at least 1024, at most
+  /// the capacity). The index probes only a table sized for that room, not for max_voxels: a
+  /// map of 7k voxels in a 30k-voxel capacity then hashes into 512 kB, not 1 MB. Called again
+  /// when the room is filled, it doubles it.
+  void rebuild_index() noexcept;
   void changed() noexcept;  ///< takes a new version_
   /// Moves voxel record `from` and its points into record `to`.
   void move_record(std::size_t from, std::size_t to) noexcept;
