@@ -297,6 +297,56 @@ Eigen::Matrix4d read_matrix(const std::string& path) {
   return m;
 }
 
+// Moves the source to where `better` says once the registration has settled (its last step
+// below `settle`), as a deskew with the settled motion would: once.
+class MoveWhenSettled final : public SourceUpdate {
+ public:
+  MoveWhenSettled(std::vector<Eigen::Vector3d>& source, const std::vector<Eigen::Vector3d>& better, double settle)
+      : source_(source), better_(better), settle_(settle) {}
+  bool update(const Eigen::Isometry3d& T) noexcept override {
+    const bool settled = se3_log(last_.inverse() * T).norm() < settle_;
+    last_ = T;
+    if (moved_ || !settled) return false;
+    std::copy(better_.begin(), better_.end(), source_.begin());
+    moved_ = true;
+    return true;
+  }
+  bool moved() const { return moved_; }
+
+ private:
+  std::vector<Eigen::Vector3d>& source_;
+  const std::vector<Eigen::Vector3d>& better_;
+  double settle_;
+  Eigen::Isometry3d last_ = Eigen::Isometry3d::Identity();
+  bool moved_ = false;
+};
+
+// A registration whose source moves as it settles registers the moved source: it does not
+// stop on the step that settled the old one.
+TEST(Icp, ASourceMovedAsItSettlesIsRegisteredWhereItMovedTo) {
+  std::mt19937 rng(5);
+  const std::vector<Eigen::Vector3d> target = uniform_cloud(rng, 3.0, 3000);
+  VoxelMap map({0.5, 20, 100}, 10000);
+  map.add(target);
+  const Eigen::Isometry3d before = se3_exp((Vector6d() << 0.02, -0.01, 0.01, 0.0, 0.0, 0.002).finished());
+  const Eigen::Isometry3d after = se3_exp((Vector6d() << 0.05, 0.01, -0.01, 0.0, 0.0, 0.004).finished());
+  std::vector<Eigen::Vector3d> source, better;
+  for (const Eigen::Vector3d& p : target) {
+    source.push_back(before.inverse() * p);
+    better.push_back(after.inverse() * p);
+  }
+  IcpConfig cfg;
+  cfg.method = IcpMethod::point_to_point;
+  cfg.degeneracy_threshold = 0;
+  MoveWhenSettled mover(source, better, cfg.convergence_step);
+  NearestCache cache(source.size());
+  const IcpResult r = align(source, map, Eigen::Isometry3d::Identity(), 0.3, 0.1, cfg, {}, &cache, &mover);
+  ASSERT_TRUE(mover.moved());
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT((r.T_map_source.translation() - after.translation()).norm(), 1e-3);
+  EXPECT_LT(rotation_deg(r.T_map_source.rotation() * after.rotation().transpose()), 0.01);
+}
+
 // Adds points seen from the origin to `map` with the normals their own neighbourhoods give.
 void add_with_normals(VoxelMap& map, const std::vector<Eigen::Vector3d>& points) {
   ScanNormals normals({}, points.size());

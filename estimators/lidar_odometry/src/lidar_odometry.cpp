@@ -13,13 +13,18 @@ constexpr double kDegenerateVariance = 1e6;
 constexpr std::size_t kMinCorrespondences = 50;
 // More rotation than this between prediction and result in one sweep is a failed registration.
 constexpr double kMaxRotationJumpRad = 0.2;
-// A measured motion that moves the sweep's end by more than this from the predicted one is
-// deskewed again (3 cm, 0.15 deg per sweep). Each second registration also lets the estimate
-// creep along weakly constrained directions: 2 cm / 0.1 deg took 8 % more work and scored
-// 0.127 / 0.106 % on two mixed roadways, 3 cm 0.073 / 0.064 %, 8 cm 0.183 / 0.154 % (the
-// deskew then lags the motion); docs/lidar-odometry.md.
-constexpr double kRedeskewM = 0.03;
-constexpr double kRedeskewRad = 0.15 * 3.14159265358979323846 / 180.0;
+// Deskews are done again when the motion they used and a better estimate move the sweep's
+// end apart by more than this. The registration sample, inside the registration
+// (IcpDeskew), at 1.5 cm / 0.075 deg; the map sample, once the registration has ended, at
+// 3 cm / 0.15 deg. A second registration after a new deskew (the design before) let the
+// estimate creep along weakly constrained directions: at 2 cm / 0.1 deg it scored 0.127 /
+// 0.106 % on two mixed roadways, 3 cm 0.073 / 0.064 %, 8 cm 0.183 / 0.154 % (the deskew then
+// lags the motion). Deskewing inside one registration at 3 cm scored 0.029 % over six mixed
+// roadways, 1.5 cm 0.026 % (docs/lidar-odometry.md).
+constexpr double kIcpRedeskewM = 0.015;
+constexpr double kIcpRedeskewRad = 0.075 * 3.14159265358979323846 / 180.0;
+constexpr double kMapRedeskewM = 0.03;
+constexpr double kMapRedeskewRad = 0.15 * 3.14159265358979323846 / 180.0;
 
 void reserve_all(std::vector<Eigen::Vector3d>& v, std::size_t n) { v.reserve(n); }
 }  // namespace
@@ -46,6 +51,7 @@ LidarOdometry::LidarOdometry(const Config& config, const Capacity& capacity)
   ws_.normals.reserve(capacity.max_points);
   ws_.ranges.reserve(capacity.max_points);
   ws_.icp_index.reserve(capacity.max_points);
+  ws_.icp_times.reserve(capacity.max_points);
   ws_.icp_normals.reserve(capacity.max_points);
 }
 
@@ -110,6 +116,8 @@ std::size_t LidarOdometry::prepare(std::span<const Eigen::Vector3d> points, std:
   }
   ws_.map_points.assign(ws_.sample_raw.begin(), ws_.sample_raw.end());  // within capacity: no allocation
   if (config_.deskew) deskew(ws_.map_points, ws_.sample_times, twist_per_s);
+  map_twist_ = twist_per_s;
+  icp_twist_ = twist_per_s;
   // Normals in the sensor frame from the fine sample, fitted only where needed: the map's in
   // add_to_map() for the ~10 % of points the map takes, the coarse sample's here only for
   // GICP or the normal agreement test.
@@ -128,12 +136,39 @@ void LidarOdometry::redeskew(const Vector6d& twist_per_s) noexcept {
   ws_.map_points.assign(ws_.sample_raw.begin(), ws_.sample_raw.end());
   deskew(ws_.map_points, ws_.sample_times, twist_per_s);
   normals_.index(ws_.map_points);
-  gather_icp_points();
+  map_twist_ = twist_per_s;
+}
+
+void LidarOdometry::deskew_icp_points(const Vector6d& twist_per_s) noexcept {
+  // In place, the same points in the same storage: the registration's view of them holds.
+  for (std::size_t j = 0; j < ws_.icp_points.size(); ++j) {
+    ws_.icp_points[j] = ws_.sample_raw[static_cast<std::size_t>(ws_.icp_index[j])];
+  }
+  deskew(ws_.icp_points, ws_.icp_times, twist_per_s);
+  icp_twist_ = twist_per_s;
+}
+
+bool LidarOdometry::differs(const Vector6d& a, const Vector6d& b, double tolerance_m, double tolerance_rad) const noexcept {
+  const Vector6d change = (a - b) * config_.sweep_period_s;
+  return change.head<3>().norm() > tolerance_m || change.tail<3>().norm() > tolerance_rad;
+}
+
+bool LidarOdometry::IcpDeskew::update(const Eigen::Isometry3d& T_map_source) noexcept {
+  LidarOdometry& o = odometry_;
+  if (!o.config_.deskew || !T_map_source.matrix().allFinite()) return false;
+  const Vector6d twist = se3_log(o.pose_.inverse() * T_map_source) / o.dt_s_;
+  if (!o.differs(twist, o.icp_twist_, kIcpRedeskewM, kIcpRedeskewRad)) return false;
+  o.deskew_icp_points(twist);
+  return true;
 }
 
 void LidarOdometry::gather_icp_points() noexcept {
   ws_.icp_points.clear();
-  for (const std::int32_t i : ws_.icp_index) ws_.icp_points.push_back(ws_.map_points[static_cast<std::size_t>(i)]);
+  ws_.icp_times.clear();
+  for (const std::int32_t i : ws_.icp_index) {
+    ws_.icp_points.push_back(ws_.map_points[static_cast<std::size_t>(i)]);
+    ws_.icp_times.push_back(ws_.sample_times[static_cast<std::size_t>(i)]);
+  }
 }
 
 std::size_t LidarOdometry::add_to_map(const Eigen::Isometry3d& pose) noexcept {
@@ -172,7 +207,7 @@ IcpResult LidarOdometry::register_sweep(const Eigen::Isometry3d& initial, double
   const double kernel_m = config_.kernel_scale_m > 0 ? config_.kernel_scale_m : threshold_m / 3.0;
   IcpConfig icp = config_.icp;
   icp.degeneracy_threshold = degeneracy_threshold;
-  return align(ws_.icp_points, map_, initial, threshold_m, kernel_m, icp, ws_.icp_normals, &nearest_);
+  return align(ws_.icp_points, map_, initial, threshold_m, kernel_m, icp, ws_.icp_normals, &nearest_, &icp_deskew_);
 }
 
 void LidarOdometry::gate_by_prior(IcpResult& icp, const Eigen::Isometry3d& predicted) const noexcept {
@@ -200,6 +235,7 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
   const double dt_s = (!first_ && stamp > last_stamp_ns_) ? static_cast<double>(stamp - last_stamp_ns_) * 1e-9
                                                           : config_.sweep_period_s;
   last_stamp_ns_ = stamp;
+  dt_s_ = dt_s;
 
   if (first_) {
     // No motion is known yet: the sweep is mapped as measured and kept, to be deskewed and
@@ -231,23 +267,20 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
   IcpResult icp = register_sweep(predicted, result.threshold_m, degeneracy);
   if (gated) gate_by_prior(icp, predicted);
   if (config_.deskew && icp.T_map_source.matrix().allFinite()) {
-    // Deskew again with the motion just measured when it differs from the predicted one
-    // (and on the second sweep, whose prediction knew nothing), then refine.
+    // The registration deskewed its own sample as it went (IcpDeskew). The map sample is
+    // deskewed again with the motion measured when it differs from the predicted one; the
+    // second sweep, whose prediction knew nothing, is prepared and registered again, and
+    // the first sweep mapped again with the velocity now known.
     const Vector6d measured_twist = se3_log(pose_.inverse() * icp.T_map_source) / dt_s;
-    const Vector6d change = (measured_twist - predicted_twist) * config_.sweep_period_s;
-    if (second_ || change.head<3>().norm() > kRedeskewM || change.tail<3>().norm() > kRedeskewRad) {
-      if (second_) {
-        map_.clear();
-        prepare(ws_.first_points, ws_.first_times, measured_twist);
-        add_to_map(pose_);
-      }
-      if (second_) {
-        prepare(ws_.raw_points, ws_.raw_times, measured_twist);  // its prediction knew nothing: new normals
-      } else {
-        redeskew(measured_twist);
-      }
+    if (second_) {
+      map_.clear();
+      prepare(ws_.first_points, ws_.first_times, measured_twist);
+      add_to_map(pose_);
+      prepare(ws_.raw_points, ws_.raw_times, measured_twist);  // its prediction knew nothing: new normals
       icp = register_sweep(icp.T_map_source, result.threshold_m, degeneracy);
       if (gated) gate_by_prior(icp, predicted);
+    } else if (differs(measured_twist, map_twist_, kMapRedeskewM, kMapRedeskewRad)) {
+      redeskew(measured_twist);
     }
   }
   second_ = false;

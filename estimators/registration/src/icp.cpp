@@ -137,7 +137,8 @@ std::optional<IcpMethod> parse_icp_method(std::string_view name) noexcept {
 
 IcpResult align(std::span<const Eigen::Vector3d> source, const VoxelMap& map, const Eigen::Isometry3d& initial,
                 double max_correspondence_m, double kernel_scale, const IcpConfig& config,
-                std::span<const Eigen::Vector3f> source_normals, NearestCache* cache) noexcept {
+                std::span<const Eigen::Vector3f> source_normals, NearestCache* cache,
+                SourceUpdate* source_update) noexcept {
   IcpResult result;
   if (cache) cache->begin(map, max_correspondence_m);
   result.T_map_source = initial;
@@ -159,6 +160,7 @@ IcpResult align(std::span<const Eigen::Vector3d> source, const VoxelMap& map, co
       step = result.degeneracy.projection * step;  // Zhang et al. 2016: no motion along degenerate directions
     }
     result.T_map_source = se3_exp(step) * result.T_map_source;
+    if (source_update && source_update->update(result.T_map_source)) continue;  // moved points: step again
     if (step.norm() < config.convergence_step) {
       result.converged = true;
       break;

@@ -145,10 +145,11 @@ class LidarOdometry {
     std::vector<float> sample_times;
     std::vector<Eigen::Vector3d> map_points;   // the map sample deskewed, offered to the map
     std::vector<Eigen::Vector3d> icp_points;   // the registration sample
+    std::vector<float> icp_times;              // their times, for the deskew inside the registration
     std::vector<Eigen::Vector3d> world_points; // the map points the map accepts, world frame
     std::vector<Eigen::Vector3f> normals;      // of world_points, world frame; zero: none
     std::vector<float> ranges;                 // of world_points
-    std::vector<std::int32_t> icp_index;       // icp_points as indices into map_points
+    std::vector<std::int32_t> icp_index;       // icp_points as indices into the map sample
     std::vector<Eigen::Vector3f> icp_normals;  // their normals, sensor frame, where a test uses them (else empty)
   };
   std::size_t crop(const core::PointsView& sweep) noexcept;
@@ -156,9 +157,24 @@ class LidarOdometry {
   /// and fits their normals.
   std::size_t prepare(std::span<const Eigen::Vector3d> points, std::span<const float> times_s,
                       const Vector6d& twist_per_s) noexcept;
-  /// Deskews the same samples again with a better twist.
+  /// Deskews the map sample again with a better twist.
   void redeskew(const Vector6d& twist_per_s) noexcept;
   void gather_icp_points() noexcept;
+  /// Deskews the registration sample, as measured, with `twist_per_s`.
+  void deskew_icp_points(const Vector6d& twist_per_s) noexcept;
+  /// Whether two twists move the sweep's end apart by more than the tolerances.
+  bool differs(const Vector6d& a, const Vector6d& b, double tolerance_m, double tolerance_rad) const noexcept;
+
+  /// Deskews the registration sample again inside the registration whenever the motion
+  /// the estimate implies has moved away from the one it was deskewed with.
+  class IcpDeskew final : public SourceUpdate {
+   public:
+    explicit IcpDeskew(LidarOdometry& odometry) noexcept : odometry_(odometry) {}
+    bool update(const Eigen::Isometry3d& T_map_source) noexcept override;
+
+   private:
+    LidarOdometry& odometry_;
+  };
   std::size_t add_to_map(const Eigen::Isometry3d& pose) noexcept;
   IcpResult register_sweep(const Eigen::Isometry3d& initial, double threshold_m, double degeneracy_threshold) noexcept;
   /// The prior's innovation gate (Config::prior_gate_m): along weakly constrained directions,
@@ -176,6 +192,10 @@ class LidarOdometry {
   Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d last_delta_ = Eigen::Isometry3d::Identity();
   std::int64_t last_stamp_ns_ = 0;
+  double dt_s_ = 0.1;                      // since the last sweep, for the one being registered
+  Vector6d map_twist_ = Vector6d::Zero();  // the twist the map sample is deskewed with
+  Vector6d icp_twist_ = Vector6d::Zero();  // the twist the registration sample is deskewed with
+  IcpDeskew icp_deskew_{*this};
   bool first_ = true;
   bool second_ = false;
 };

@@ -51,14 +51,27 @@ struct IcpResult {
   Degeneracy degeneracy;   ///< of the geometric constraint matrix (see IcpConfig)
 };
 
+/// Lets a registration move its source points as the estimate changes (a deskew with the
+/// motion the estimate implies): called after every step with the new estimate; returns true
+/// when it moved them, and the registration then does not stop before its next step.
+class SourceUpdate {
+ public:
+  virtual bool update(const Eigen::Isometry3d& T_map_source) noexcept = 0;
+
+ protected:
+  ~SourceUpdate() = default;
+};
+
 /// Aligns `source` (points in the source frame) to `map`, starting from `initial`.
 /// Correspondences farther than max_correspondence_m are rejected; kernel_scale sets the
 /// robust kernel's width (KISS-ICP uses a third of the threshold). `source_normals`, when not
 /// empty, holds one normal per source point (zero: none) for the normal agreement test.
 /// With a `cache`, nearest-neighbour searches that provably still hold are reused between
-/// iterations (same result, less work).
+/// iterations (same result, less work). With a `source_update`, the source points may move
+/// after any step; the cache then searches again those that moved too far.
 IcpResult align(std::span<const Eigen::Vector3d> source, const VoxelMap& map, const Eigen::Isometry3d& initial,
                 double max_correspondence_m, double kernel_scale, const IcpConfig& config,
-                std::span<const Eigen::Vector3f> source_normals = {}, NearestCache* cache = nullptr) noexcept;
+                std::span<const Eigen::Vector3f> source_normals = {}, NearestCache* cache = nullptr,
+                SourceUpdate* source_update = nullptr) noexcept;
 
 }  // namespace edgepose::est
