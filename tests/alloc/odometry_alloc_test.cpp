@@ -21,6 +21,7 @@ TEST(OdometryAllocations, UpdateIsAllocationFreeAfterWarmup) {
       config.mode = mode;
       config.voxel_m = 0.5;
       config.outlier_radius_m = 0.5;
+      config.map_every_m = 0;  // every sweep mapped: the mapping path runs each time
       est::LidarOdometry odometry(config, {131072, 200000});
       auto run = [&](int i) {
         core::PointsView view{i % 2 == 0 ? a : b, core::kFieldXyz | core::kFieldIntensity, {}};

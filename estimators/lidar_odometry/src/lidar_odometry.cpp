@@ -60,6 +60,7 @@ void LidarOdometry::reset() noexcept {
   threshold_.reset();
   pose_.setIdentity();
   last_delta_.setIdentity();
+  last_mapped_.setIdentity();
   first_ = true;
   second_ = false;
 }
@@ -248,6 +249,8 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
     pose_.setIdentity();
     last_delta_.setIdentity();
     result.points_dropped += add_to_map(pose_);
+    result.mapped = true;
+    last_mapped_ = pose_;
     first_ = false;
     second_ = true;
     return result;
@@ -329,9 +332,18 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
   if (result.status != core::PoseStatus::lost) last_delta_ = pose_.inverse() * result.T_world_lidar;
   pose_ = result.T_world_lidar;
 
-  // The map takes the fine sample, in world coordinates.
+  // The map takes the fine sample, in world coordinates, once the sensor has moved on
+  // enough to see something new: a sweep from nearly the same pose repeats what it holds.
+  // A sweep that is not ok always goes in: where the registration is weak, the map keeps
+  // the nearest view of the little that constrains it.
+  const Eigen::Isometry3d since_mapped = last_mapped_.inverse() * pose_;
+  result.mapped = config_.mode == Mode::frame_to_frame || result.status != core::PoseStatus::ok ||
+                  since_mapped.translation().norm() >= config_.map_every_m ||
+                  Eigen::AngleAxisd(since_mapped.rotation()).angle() >= config_.map_every_rad;
+  if (!result.mapped) return result;
   if (config_.mode == Mode::frame_to_frame) map_.clear();
   result.points_dropped += add_to_map(pose_);
+  last_mapped_ = pose_;
   return result;
 }
 

@@ -54,6 +54,8 @@ void parse(const YAML::Node& root, est::LidarOdometry::Config& c) {
   c.icp.normal_agreement_cos = f.number("normal_agreement_cos", 0, 1, c.icp.normal_agreement_cos);
   c.map_sample_m = f.number("map_sample_m", 0.005, 100, c.map_sample_m);
   c.scan_sample_m = f.number("scan_sample_m", 0.005, 100, c.scan_sample_m);
+  c.map_every_m = f.number("map_every_m", 0, 100, c.map_every_m);
+  c.map_every_rad = f.number("map_every_rad", 0, 3.2, c.map_every_rad);
   c.map_radius_m = f.number("map_radius_m", 1, 10000, c.map_radius_m);
   c.map_spacing_m = f.number("map_spacing_m", 0, 100, c.map_spacing_m);
   c.outlier_radius_m = f.number("outlier_radius_m", 0, 10, c.outlier_radius_m);

@@ -31,9 +31,10 @@ class LidarOdometry {
     /// No normal agreement test: on the simulated roadways it changed nothing measurable
     /// (six mixed seeds 0.142 % either way, features 0.018 %) and fitting the registration
     /// sample's normals for it was a third of all work (docs/lidar-odometry.md). Converged at
-    /// a 0.5 mm step, not 0.1: half the sweeps register twice (after the second deskew), and
-    /// both took 7 Gauss-Newton steps on average, the last ones creeping along the roadway's
-    /// axis. 4.4 % fewer instructions, accuracy unchanged (six mixed seeds 0.027 %).
+    /// a 0.5 mm step, not 0.1: when half the sweeps registered twice (before the deskew inside
+    /// the registration) both registrations took 7 Gauss-Newton steps on average, the last
+    /// ones creeping along the roadway's axis. 4.4 % fewer instructions, accuracy unchanged
+    /// (six mixed seeds 0.027 %).
     IcpConfig icp{.convergence_step = 5e-4, .normal_agreement_cos = 0.0};
     double min_range_m = 0.5;     ///< closer returns are the drone itself or rotor wash
     double max_range_m = 40.0;
@@ -79,6 +80,12 @@ class LidarOdometry {
     /// instructions; the featureless box without a prior is flagged less (docs/lidar-odometry.md).
     double scan_sample_m = 0.6;
     double map_radius_m = 40.0;    ///< map voxels beyond this from the sensor are evicted
+    /// A sweep goes into the map once the sensor has moved this far, or turned this much,
+    /// since the last one that did (0: every sweep; frame-to-frame maps every sweep). At the
+    /// simulated drone's 2 m/s every second sweep: a seventh less time per sweep, the same
+    /// scores (six mixed seeds 0.027 % against 0.026 %; docs/lidar-odometry.md).
+    double map_every_m = 0.4;
+    double map_every_rad = 5.0 * 3.14159265358979323846 / 180.0;
     double outlier_radius_m = 0.0; ///< > 0: drop points with fewer than outlier_min_neighbours within
     int outlier_min_neighbours = 2;
     bool deskew = true;
@@ -110,6 +117,7 @@ class LidarOdometry {
     std::size_t points_in = 0;        ///< of the sweep
     std::size_t points_used = 0;      ///< registered (after crop and downsampling)
     std::size_t points_dropped = 0;   ///< beyond capacity (sweep or map)
+    bool mapped = false;              ///< the sweep went into the map (Config::map_every_m)
     std::size_t correspondences = 0;
     double rmse_m = 0;
     double threshold_m = 0;           ///< correspondence distance used
@@ -191,6 +199,7 @@ class LidarOdometry {
   AdaptiveThreshold threshold_;
   Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d last_delta_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d last_mapped_ = Eigen::Isometry3d::Identity();  // the pose of the last sweep mapped
   std::int64_t last_stamp_ns_ = 0;
   double dt_s_ = 0.1;                      // since the last sweep, for the one being registered
   Vector6d map_twist_ = Vector6d::Zero();  // the twist the map sample is deskewed with
