@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Tunnel-sequence odometry against PCL 1.13, in one process, on the same simulated sweeps:
 // PCL's ICP, point-to-plane ICP, GICP and NDT chained frame to frame, and est::LidarOdometry
-// (default frame-to-map, and frame-to-frame). Prints ms per sweep (median, p99), ATE after
+// (default frame-to-map, and frame-to-frame). Prints ms per sweep (median, mean, p99), ATE after
 // SE(3) alignment as % of path length, and final drift, one markdown table per sequence.
 //
 // Usage: bench_tunnel_odometry [SWEEPS [PRESETS]]   (or env EDGEPOSE_BENCH_SWEEPS / _PRESETS)
@@ -203,7 +203,7 @@ Step ours(edgepose::est::LidarOdometry::Mode mode) {
 
 struct Row {
   std::string name;
-  double median_ms = 0, p99_ms = 0, cpu_median_ms = 0;
+  double median_ms = 0, mean_ms = 0, p99_ms = 0, cpu_median_ms = 0;
   int degenerate = 0;
   int backward = 0;  // sweeps whose estimated step points against the true direction of travel
   edgepose::tools::TrajectoryErrors start, mid;
@@ -245,6 +245,9 @@ void run(std::vector<Row>& rows, const std::string& name, const Sequence& seq, c
     const Eigen::Vector3d step_true = seq.truth_start[i].translation() - seq.truth_start[i - 1].translation();
     r.backward += step_est.dot(step_true) < 0 ? 1 : 0;
   }
+  // The mean as well: where sweeps differ in work (ours maps only some), the median alone
+  // says how long most take, not what the board's core spends on average.
+  for (const double t : ms) r.mean_ms += t / static_cast<double>(ms.size());
   std::sort(ms.begin(), ms.end());
   std::sort(cpu.begin(), cpu.end());
   r.cpu_median_ms = cpu[cpu.size() / 2];
@@ -322,11 +325,11 @@ void benchmark(const Sequence& seq) {
   for (const Row& r : rows) {
     if (r.name == "PCL ICP point-to-plane") p2l_ms = r.median_ms;
   }
-  std::printf("| method | ms median | ms p99 | CPU ms median | ATE %% (start truth) | ATE %% (mid truth) | final drift m | PCL p2l ms / this ms | backward steps | degenerate sweeps |\n");
-  std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+  std::printf("| method | ms median | ms mean | ms p99 | CPU ms median | ATE %% (start truth) | ATE %% (mid truth) | final drift m | PCL p2l ms / this ms | backward steps | degenerate sweeps |\n");
+  std::printf("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n");
   for (const Row& r : rows) {
     const bool ours_row = r.name.rfind("edgepose", 0) == 0;
-    std::printf("| %s | %.1f | %.1f | %.1f | %.3f | %.3f | %.3f | %.1fx | %d | %s |\n", r.name.c_str(), r.median_ms, r.p99_ms, r.cpu_median_ms,
+    std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.3f | %.3f | %.3f | %.1fx | %d | %s |\n", r.name.c_str(), r.median_ms, r.mean_ms, r.p99_ms, r.cpu_median_ms,
                 100.0 * r.start.ate_rmse_aligned_m / r.start.path_length_m, 100.0 * r.mid.ate_rmse_aligned_m / r.mid.path_length_m,
                 r.start.final_drift_m, p2l_ms > 0 ? p2l_ms / r.median_ms : 0.0, r.backward,
                 ours_row ? std::to_string(r.degenerate).c_str() : "-");
