@@ -14,7 +14,7 @@ endfunction()
 
 edgepose_estimator(scan_centroid scan_centroid SOURCES scan_centroid.cpp)
 edgepose_estimator(registration registration
-  SOURCES se3.cpp voxel_hash_index.cpp voxel_grid.cpp scan_normals.cpp voxel_map.cpp robust_kernel.cpp degeneracy.cpp
+  SOURCES se3.cpp voxel_hash_index.cpp voxel_grid.cpp scan_normals.cpp voxel_map.cpp robust_kernel.cpp degeneracy.cpp constraint_probe.cpp
           iteration_cycle.cpp nearest_cache.cpp icp.cpp)
 edgepose_estimator(lidar_odometry lidar_odometry
   SOURCES adaptive_threshold.cpp deskew.cpp lidar_odometry.cpp DEPS edgepose::est_registration)

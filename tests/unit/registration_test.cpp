@@ -7,6 +7,7 @@
 #include <fstream>
 #include <random>
 
+#include "edgepose/est/registration/constraint_probe.hpp"
 #include "edgepose/est/registration/icp.hpp"
 #include "edgepose/est/registration/iteration_cycle.hpp"
 #include "edgepose/est/registration/nearest_cache.hpp"
@@ -469,6 +470,102 @@ TEST(Icp, FeaturesAlongTheCorridorRemoveTheDegeneracy) {
   if (err_m >= 0.01) GTEST_SKIP() << "known aarch64 defect: " << err_m << " m from the truth (x86-64: 0.001 m)";
 #endif
   EXPECT_LT(err_m, 0.01);
+}
+
+
+// Map normals tilted at random by about `tilt_rad`, as a plane fit to one lidar ring at
+// grazing incidence leaves them: walls and floor that constrain nothing along the corridor
+// then seem to, a little, in the constraint matrix.
+void add_with_tilted_normals(VoxelMap& map, const std::vector<Eigen::Vector3d>& points, double tilt_rad) {
+  ScanNormals normals({}, points.size());
+  std::vector<Eigen::Vector3f> n;
+  n.reserve(points.size());
+  normals.compute(points, n);
+  std::mt19937 rng(7);
+  std::normal_distribution<float> noise(0.0F, static_cast<float>(tilt_rad / std::sqrt(2.0)));
+  for (Eigen::Vector3f& v : n) {
+    if (!v.isZero(0)) v = (v + Eigen::Vector3f(noise(rng), noise(rng), noise(rng))).normalized();
+  }
+  map.add(points, n);
+}
+
+// The constraint along x (the corridor's axis) that a registration at `T` reports, from its
+// eigen-decomposition: the eigenvalue whose eigenvector points most along x.
+double linear_constraint_along_x(const IcpResult& r) {
+  int best = 0;
+  for (int i = 1; i < 6; ++i) {
+    if (std::abs(r.degeneracy.eigenvectors(0, i)) > std::abs(r.degeneracy.eigenvectors(0, best))) best = i;
+  }
+  return r.degeneracy.eigenvalues(best);
+}
+
+double probed_along_x(const std::vector<Eigen::Vector3d>& source, const VoxelMap& map, const Eigen::Isometry3d& T) {
+  Directions x(6, 1);
+  x.col(0) << 1, 0, 0, 0, 0, 0;
+  return probe_constraint(source, map, T, x, 0.5, 1.0)(0, 0);
+}
+
+TEST(Icp, AProbeFindsNoConstraintAlongACorridorWhereTiltedNormalsClaimOne) {
+  const auto target = corridor(20, false);
+  VoxelMap map({0.3, 20, 100}, 100000);
+  add_with_tilted_normals(map, target, 0.1);
+  std::vector<Eigen::Vector3d> source;
+  const Eigen::Isometry3d truth = se3_exp((Vector6d() << 0.5, 0.05, -0.03, 0.0, 0.0, 0.02).finished());
+  for (const auto& p : corridor(6, false, 1)) source.push_back(truth.inverse() * p);
+  Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
+  prior.translation().x() = 0.3;
+  IcpConfig cfg;
+  cfg.degeneracy_threshold = 0.0005;
+  const IcpResult unprobed = align(source, map, prior, 1.0, 0.3, cfg);
+  const double linear = linear_constraint_along_x(unprobed);
+  const double probed = probed_along_x(source, map, unprobed.T_map_source);
+  std::printf("corridor, tilted normals: along the axis %.5f linearised, %.5f probed; slid to x = %.3f\n", linear,
+              probed, unprobed.T_map_source.translation().x());
+  EXPECT_GT(linear, cfg.degeneracy_threshold) << "the tilted normals must fool the constraint matrix";
+  EXPECT_LT(probed, 0.1 * linear);
+
+  cfg.probe_below = 0.03;
+  const IcpResult r = align(source, map, prior, 1.0, 0.3, cfg);
+  ASSERT_GE(r.degeneracy.degenerate_count, 1);
+  EXPECT_GE(r.degeneracy.probed_count, 1);
+  EXPECT_NE(degenerate_axes(r.degeneracy, r.T_map_source.rotation()) & 1U, 0U) << "tx flagged";
+  EXPECT_NEAR(r.T_map_source.translation().x(), 0.3, 0.005) << "along the axis the prior is kept, not slid";
+  EXPECT_NEAR(r.T_map_source.translation().y(), 0.05, 0.01) << "across the axis it is corrected";
+  EXPECT_NEAR(r.T_map_source.translation().z(), -0.03, 0.01);
+}
+
+// A wall across the corridor, as a dead end or a stopping seal is: moved along the axis by
+// the probe's step, its points stay nearest to it and the cost rises as linearised.
+std::vector<Eigen::Vector3d> corridor_with_end_wall(unsigned seed) {
+  std::vector<Eigen::Vector3d> pts = corridor(20, false, seed);
+  std::mt19937 rng(seed + 100);
+  std::uniform_real_distribution<double> jitter(-0.02, 0.02);
+  for (double y = -0.95; y <= 0.95; y += 0.05) {
+    for (double z = -0.95; z <= 0.95; z += 0.05) pts.emplace_back(10.0 + jitter(rng), y + jitter(rng), z + jitter(rng));
+  }
+  return pts;
+}
+
+TEST(Icp, AProbeKeepsTheConstraintOfAWallAcrossTheCorridor) {
+  const auto target = corridor_with_end_wall(0);
+  VoxelMap map({0.5, 40, 100}, 100000);  // the odometry's voxel: its search reaches a step of 0.5 m and more
+  add_with_tilted_normals(map, target, 0.1);
+  std::vector<Eigen::Vector3d> source;
+  const Eigen::Isometry3d truth = se3_exp((Vector6d() << 0.3, 0.05, -0.03, 0.0, 0.0, 0.02).finished());
+  for (const auto& p : corridor_with_end_wall(1)) {
+    if (p.x() > -3) source.push_back(truth.inverse() * p);
+  }
+  IcpConfig cfg;
+  cfg.degeneracy_threshold = 0.0005;
+  cfg.probe_below = 1.0;  // every translation probed
+  const IcpResult r = align(source, map, Eigen::Isometry3d::Identity(), 1.0, 0.3, cfg);
+  const double linear = linear_constraint_along_x(r);
+  const double probed = probed_along_x(source, map, truth);
+  std::printf("corridor with an end wall, tilted normals: along the axis %.5f, probed at the truth %.5f; %.4f m off\n",
+              linear, probed, (r.T_map_source.translation() - truth.translation()).norm());
+  EXPECT_EQ(r.degeneracy.degenerate_count, 0);
+  EXPECT_GT(probed, 0.01);
+  EXPECT_NEAR(r.T_map_source.translation().x(), 0.3, 0.01) << "the wall gives the motion along the axis";
 }
 
 }  // namespace

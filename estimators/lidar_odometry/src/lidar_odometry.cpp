@@ -26,6 +26,30 @@ constexpr double kIcpRedeskewRad = 0.075 * 3.14159265358979323846 / 180.0;
 constexpr double kMapRedeskewM = 0.03;
 constexpr double kMapRedeskewRad = 0.15 * 3.14159265358979323846 / 180.0;
 
+// The translation of the first direction that the probe found degenerate and that is
+// mostly a translation (zero: none). Only those: a direction the constraint matrix itself
+// calls degenerate is weak but real (the arched roadway's height: 0.001), and holding it at
+// a higher bar would keep it held where it is seen.
+Eigen::Vector3d held_translation(const Degeneracy& d) {
+  for (int i = d.degenerate_count - d.probed_count; i < d.degenerate_count; ++i) {
+    const Eigen::Vector3d t = d.eigenvectors.col(i).head<3>();
+    if (t.squaredNorm() >= 0.5) return t.normalized();
+  }
+  return Eigen::Vector3d::Zero();
+}
+
+// Whether every translation the registration saw is constrained beyond what would let a
+// held direction go: only such a sweep's motion is a velocity to hold a direction at.
+bool clearly_constrained(const Degeneracy& d, const IcpConfig& icp) {
+  if (d.degenerate_count > 0) return false;
+  for (int i = 0; i < 6; ++i) {
+    if (d.eigenvectors.col(i).head<3>().squaredNorm() >= 0.5 && d.eigenvalues(i) < icp.probe_release * icp.probe_threshold) {
+      return false;
+    }
+  }
+  return true;
+}
+
 void reserve_all(std::vector<Eigen::Vector3d>& v, std::size_t n) { v.reserve(n); }
 }  // namespace
 
@@ -60,9 +84,11 @@ void LidarOdometry::reset() noexcept {
   threshold_.reset();
   pose_.setIdentity();
   last_delta_.setIdentity();
+  trusted_delta_.setIdentity();
   last_mapped_.setIdentity();
   first_ = true;
   second_ = false;
+  held_direction_.setZero();
 }
 
 std::size_t LidarOdometry::crop(const core::PointsView& sweep) noexcept {
@@ -208,6 +234,7 @@ IcpResult LidarOdometry::register_sweep(const Eigen::Isometry3d& initial, double
   const double kernel_m = config_.kernel_scale_m > 0 ? config_.kernel_scale_m : threshold_m / 3.0;
   IcpConfig icp = config_.icp;
   icp.degeneracy_threshold = degeneracy_threshold;
+  icp.held_direction = held_direction_;
   return align(ws_.icp_points, map_, initial, threshold_m, kernel_m, icp, ws_.icp_normals, &nearest_, &icp_deskew_);
 }
 
@@ -329,7 +356,22 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
   // product pose * (pose_prev^-1 * pose) doubles any skew each sweep.
   result.T_world_lidar.linear() = Eigen::Quaterniond(result.T_world_lidar.linear()).normalized().toRotationMatrix();
   // A lost sweep keeps the last trusted motion for the next prediction.
-  if (result.status != core::PoseStatus::lost) last_delta_ = pose_.inverse() * result.T_world_lidar;
+  if (result.status != core::PoseStatus::lost) {
+    // Along a direction held now, or let go now, the velocity stays the one last measured
+    // where every direction was clearly seen: a held direction's motion is the prediction's,
+    // and a brief release is no measurement either. Otherwise a single slide, on a sweep whose
+    // probe flickered above its threshold, becomes the velocity the next hold keeps.
+    Eigen::Isometry3d delta = pose_.inverse() * result.T_world_lidar;
+    const Eigen::Vector3d held_now = held_translation(icp.degeneracy);
+    const Eigen::Vector3d held = held_now.isZero(0) ? held_direction_ : held_now;
+    if (!held.isZero(0)) {
+      const Eigen::Vector3d u = pose_.linear().transpose() * held;  // in the lidar frame of the last sweep
+      delta.translation() += u * u.dot(trusted_delta_.translation() - delta.translation());
+    }
+    if (clearly_constrained(icp.degeneracy, config_.icp)) trusted_delta_ = delta;
+    last_delta_ = delta;
+    held_direction_ = held_now;
+  }
   pose_ = result.T_world_lidar;
 
   // The map takes the fine sample, in world coordinates, once the sensor has moved on

@@ -2,8 +2,10 @@
 #include "edgepose/est/registration/icp.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "edgepose/est/registration/constraint_probe.hpp"
 #include "edgepose/est/registration/iteration_cycle.hpp"
 
 namespace edgepose::est {
@@ -14,6 +16,10 @@ namespace {
 constexpr double kGicpFlatness = 1e-3;
 // Poses this close are the same: the correspondences repeat, and so will the steps.
 constexpr double kSamePose = 1e-9;
+// Directions closer than 45 deg to the one held before are the same one.
+constexpr double kHeldCos = 0.7;
+// A probed constraint keeping at least this fraction of its linearised one is real.
+constexpr double kSurvivingFraction = 0.5;
 
 struct Accumulator {
   Matrix6d H = Matrix6d::Zero();
@@ -116,6 +122,70 @@ void accumulate(std::span<const Eigen::Vector3d> source, std::span<const Eigen::
   }
 }
 
+// The weak translation directions (constraint from the degeneracy threshold up to
+// probe_below) are probed together (constraint_probe.hpp) and replaced by the eigenvectors of
+// their probed constraint, which then also stands for their eigenvalues. One is degenerate
+// when its probed constraint is below probe_threshold (probe_release times that near the
+// direction held before) and below half its linearised one: a real weak constraint (the
+// arched roadway's height, 0.001) keeps most of itself when probed, normal-fit noise keeps
+// none. The estimate then goes back to `initial` along every degenerate direction: the
+// per-step projection (Zhang Eq. 8-9) holds each step's own eigenvectors, which turn between
+// steps, and the sum of the steps leaks along the degenerate ones.
+void probe_weak_directions(std::span<const Eigen::Vector3d> source, const VoxelMap& map,
+                           const Eigen::Isometry3d& initial, double max_correspondence_m, const IcpConfig& config,
+                           IcpResult& result) {
+  Degeneracy& d = result.degeneracy;
+  Directions weak(6, 0);
+  int weak_index[3];
+  for (int i = d.degenerate_count; i < 6 && weak.cols() < 3; ++i) {
+    const Vector6d v = d.eigenvectors.col(i);
+    if (d.eigenvalues(i) >= config.probe_below) break;
+    if (v.head<3>().squaredNorm() < 0.5) continue;  // mostly a rotation: a step of metres means nothing
+    weak_index[weak.cols()] = i;
+    weak.conservativeResize(Eigen::NoChange, weak.cols() + 1);  // within its fixed maximum: no allocation
+    weak.col(weak.cols() - 1) = v;
+  }
+  if (weak.cols() > 0) {
+    const DirectionMatrix probed =
+        probe_constraint(source, map, result.T_map_source, weak, config.probe_step_m, max_correspondence_m);
+    const Eigen::SelfAdjointEigenSolver<DirectionMatrix> eig(probed);
+    Matrix6d vectors = d.eigenvectors;
+    Vector6d values = d.eigenvalues;
+    int next = d.degenerate_count;
+    for (Eigen::Index a = 0; a < weak.cols(); ++a) {
+      const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1> e = eig.eigenvectors().col(a);  // no allocation
+      double linearised = 0;
+      for (Eigen::Index b = 0; b < weak.cols(); ++b) linearised += e(b) * e(b) * d.eigenvalues(weak_index[b]);
+      const Vector6d v = weak * e;
+      const double value = eig.eigenvalues()(a);
+      vectors.col(weak_index[a]) = v;
+      values(weak_index[a]) = value;
+      const bool was_held = std::abs(v.head<3>().normalized().dot(config.held_direction)) > kHeldCos;
+      const double threshold = config.probe_threshold * (was_held ? config.probe_release : 1.0);
+      if (!(value < threshold && value < kSurvivingFraction * linearised)) continue;
+      for (int i = weak_index[a]; i > next; --i) {  // up behind the degenerate ones, the others in order
+        vectors.col(i).swap(vectors.col(i - 1));
+        std::swap(values(i), values(i - 1));
+      }
+      ++next;
+    }
+    d.eigenvectors = vectors;
+    d.eigenvalues = values;
+    d.probed_count = next - d.degenerate_count;
+    d.degenerate_count = next;
+  }
+  if (d.degenerate_count == 0) return;
+  Vector6d correction = se3_log(result.T_map_source * initial.inverse());
+  Matrix6d keep = Matrix6d::Identity();
+  for (int i = 0; i < d.degenerate_count; ++i) {
+    const Vector6d v = d.eigenvectors.col(i);
+    correction -= v.dot(correction) * v;
+    keep -= v * v.transpose();
+  }
+  d.projection = keep;
+  result.T_map_source = se3_exp(correction) * initial;
+}
+
 }  // namespace
 
 std::string_view to_string(IcpMethod m) noexcept {
@@ -170,6 +240,9 @@ IcpResult align(std::span<const Eigen::Vector3d> source, const VoxelMap& map, co
       result.converged = true;
       break;
     }
+  }
+  if (config.degeneracy_threshold > 0 && config.probe_below > 0 && result.correspondences >= 6) {
+    probe_weak_directions(source, map, initial, max_correspondence_m, config, result);
   }
   return result;
 }

@@ -35,6 +35,10 @@ void parse(const YAML::Node& root, est::LidarOdometry::Config& c) {
   c.icp.max_iterations = static_cast<int>(f.count("max_iterations", 1, 1000, static_cast<std::size_t>(c.icp.max_iterations)));
   c.icp.convergence_step = f.number("convergence_step", 1e-9, 1, c.icp.convergence_step);
   c.icp.degeneracy_threshold = f.number("degeneracy_threshold", 0, 10, c.icp.degeneracy_threshold);
+  c.icp.probe_below = f.number("probe_below", 0, 10, c.icp.probe_below);
+  c.icp.probe_step_m = f.number("probe_step_m", 0.01, 10, c.icp.probe_step_m);
+  c.icp.probe_threshold = f.number("probe_threshold", 0, 10, c.icp.probe_threshold);
+  c.icp.probe_release = f.number("probe_release", 1, 100, c.icp.probe_release);
   c.prior_degeneracy_threshold = f.number("prior_degeneracy_threshold", 0, 10, c.prior_degeneracy_threshold);
   c.prior_gate_constraint = f.number("prior_gate_constraint", 0, 10, c.prior_gate_constraint);
   c.prior_gate_m = f.number("prior_gate_m", 0, 100, c.prior_gate_m);

@@ -35,7 +35,12 @@ class LidarOdometry {
     /// the registration) both registrations took 7 Gauss-Newton steps on average, the last
     /// ones creeping along the roadway's axis. 4.4 % fewer instructions, accuracy unchanged
     /// (six mixed seeds 0.027 %).
-    IcpConfig icp{.convergence_step = 5e-4, .normal_agreement_cos = 0.0};
+    /// Degenerate below 0.0005 of the constraint matrix, and where the probe of the cost
+    /// (constraint_probe.hpp) finds less than 0.001 in a direction that scores below 0.03
+    /// there (docs/lidar-odometry.md, "The probe"): the featureless box's axis scores 0.002-0.013
+    /// in the matrix from normal-fit noise, the mixed roadway's smooth stretch 0.008-0.02 from
+    /// far steel sets; probed, 0.0000-0.0002 against 0.002-0.015.
+    IcpConfig icp{.convergence_step = 5e-4, .degeneracy_threshold = 0.0005, .probe_below = 0.03, .normal_agreement_cos = 0.0};
     double min_range_m = 0.5;     ///< closer returns are the drone itself or rotor wash
     double max_range_m = 40.0;
     /// Box around the sensor to drop (the airframe), in the lidar frame; empty when min >= max.
@@ -207,6 +212,9 @@ class LidarOdometry {
   IcpDeskew icp_deskew_{*this};
   bool first_ = true;
   bool second_ = false;
+  Eigen::Vector3d held_direction_ = Eigen::Vector3d::Zero();  // of the last sweep's probe (IcpConfig)
+  // The last sweep's motion where every direction was clearly constrained (clearly_constrained()).
+  Eigen::Isometry3d trusted_delta_ = Eigen::Isometry3d::Identity();
 };
 
 }  // namespace edgepose::est

@@ -14,6 +14,9 @@ struct Degeneracy {
   Vector6d eigenvalues = Vector6d::Zero();  ///< of H / correspondences, ascending
   Matrix6d eigenvectors = Matrix6d::Identity();
   int degenerate_count = 0;  ///< eigenvalues below the threshold
+  /// Of those, the last ones: directions the constraint matrix called constrained and a
+  /// probe of the cost did not (constraint_probe.hpp, IcpConfig::probe_below).
+  int probed_count = 0;
   /// Projects a Gauss-Newton step onto the well-constrained eigenvectors (Zhang Eq. 8-9):
   /// along the others the step is zero, so the estimate stays at its prior there.
   Matrix6d projection = Matrix6d::Identity();

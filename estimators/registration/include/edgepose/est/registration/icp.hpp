@@ -35,6 +35,20 @@ struct IcpConfig {
   /// over correspondences with a normal, are degenerate (0 turns the check off). A
   /// direction seen by a fraction f of the normals scores about f (translation, unitless).
   double degeneracy_threshold = 0.001;
+  /// Translation directions scoring from degeneracy_threshold up to probe_below are probed
+  /// (constraint_probe.hpp): moved probe_step_m and twice that along them, with every
+  /// correspondence searched again, the cost must rise as a constraint of probe_threshold
+  /// would, or they are degenerate after all, their constraint an artefact of normal-fit
+  /// noise. 0 probe_below: no probe.
+  double probe_below = 0.0;
+  double probe_step_m = 0.5;
+  double probe_threshold = 0.001;
+  /// A direction within 45 deg of held_direction (the translation the caller's previous
+  /// registration held; zero: none) counts as constrained again only at probe_release times
+  /// probe_threshold (a Schmitt trigger): a probe deciding each sweep anew flickers near its
+  /// threshold, and every flicker lets the estimate slide along the direction.
+  double probe_release = 5.0;
+  Eigen::Vector3d held_direction = Eigen::Vector3d::Zero();
   double damping = 0.0;  ///< Levenberg-Marquardt-style lambda added to H's diagonal (0: Gauss-Newton)
   /// Point-to-plane pairs whose source and map normals differ by more than acos of this are
   /// not the same surface (a face that came into view beside a mapped one): skipped.
