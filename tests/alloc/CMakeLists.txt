@@ -23,7 +23,7 @@ target_compile_options(alloc_harness PRIVATE -UNDEBUG)
 target_compile_options(alloc_hot_paths PRIVATE -UNDEBUG)
 
 edgepose_test(alloc_odometry LABEL alloc SOURCES odometry_alloc_test.cpp $<TARGET_OBJECTS:edgepose_alloc_counter>
-              DEPS edgepose::est_lidar_odometry edgepose_test_support)
+              DEPS edgepose::est_lidar_odometry edgepose::tunnel_sim edgepose_test_support)
 target_compile_definitions(alloc_odometry PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_include_directories(alloc_odometry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(alloc_odometry PRIVATE -UNDEBUG)

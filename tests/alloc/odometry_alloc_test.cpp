@@ -5,6 +5,8 @@
 
 #include "alloc_counter.hpp"
 #include "edgepose/est/lidar_odometry/lidar_odometry.hpp"
+#include "edgepose/tunnel_sim/presets.hpp"
+#include "edgepose/tunnel_sim/tunnel_simulator.hpp"
 #include "test_files.hpp"
 
 namespace edgepose::test {
@@ -34,6 +36,26 @@ TEST(OdometryAllocations, UpdateIsAllocationFreeAfterWarmup) {
       EXPECT_EQ(scope.counted().total(), 0U) << est::to_string(method) << (mode == est::LidarOdometry::Mode::frame_to_map ? " map" : " f2f");
     }
   }
+}
+
+// The featureless box without a prior: every sweep probes its weak translations
+// (constraint_probe.hpp) and holds the axis, and that path allocates nothing either.
+TEST(OdometryAllocations, ProbingAFeaturelessBoxIsAllocationFree) {
+  const tunnel_sim::TunnelSimulator sim(tunnel_sim::featureless_preset());
+  std::vector<std::vector<core::Point>> sweeps(12);
+  for (int i = 0; i < 12; ++i) sim.sweep(i, sweeps[static_cast<std::size_t>(i)]);
+  est::LidarOdometry odometry(est::LidarOdometry::Config{}, {131072, 30000});
+  auto run = [&](int i) {
+    core::PointsView view{sweeps[static_cast<std::size_t>(i)], core::kFieldXyz | core::kFieldTime, {}};
+    view.meta.stamp.t_sample_ns = std::int64_t{i} * 100'000'000;
+    return odometry.update(view);
+  };
+  for (int i = 0; i < 4; ++i) run(i);
+  int probed = 0;
+  AllocationScope scope;
+  for (int i = 4; i < 12; ++i) probed += run(i).degeneracy.probed_count;
+  EXPECT_EQ(scope.counted().total(), 0U);
+  EXPECT_GT(probed, 0) << "the probe must have run and held the axis";
 }
 
 }  // namespace

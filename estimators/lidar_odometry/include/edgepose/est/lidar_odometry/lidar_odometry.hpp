@@ -36,11 +36,12 @@ class LidarOdometry {
     /// ones creeping along the roadway's axis. 4.4 % fewer instructions, accuracy unchanged
     /// (six mixed seeds 0.027 %).
     /// Degenerate below 0.0005 of the constraint matrix, and where the probe of the cost
-    /// (constraint_probe.hpp) finds less than 0.001 in a direction that scores below 0.03
+    /// (constraint_probe.hpp) finds less than 0.001 in a direction that scores below 0.015
     /// there (docs/lidar-odometry.md, "The probe"): the featureless box's axis scores 0.002-0.013
     /// in the matrix from normal-fit noise, the mixed roadway's smooth stretch 0.008-0.02 from
-    /// far steel sets; probed, 0.0000-0.0002 against 0.002-0.015.
-    IcpConfig icp{.convergence_step = 5e-4, .degeneracy_threshold = 0.0005, .probe_below = 0.03, .normal_agreement_cos = 0.0};
+    /// far steel sets; probed, 0.0000-0.0002 against 0.002-0.015. 0.03 probed the stretch too:
+    /// mixed 4.8 ms per sweep against 2.9, for the same box results.
+    IcpConfig icp{.convergence_step = 5e-4, .degeneracy_threshold = 0.0005, .probe_below = 0.015, .normal_agreement_cos = 0.0};
     double min_range_m = 0.5;     ///< closer returns are the drone itself or rotor wash
     double max_range_m = 40.0;
     /// Box around the sensor to drop (the airframe), in the lidar frame; empty when min >= max.
@@ -127,7 +128,7 @@ class LidarOdometry {
     double rmse_m = 0;
     double threshold_m = 0;           ///< correspondence distance used
     std::uint8_t degenerate_axes = 0; ///< PoseMsg bits [tx ty tz rx ry rz], lidar frame
-    Degeneracy degeneracy;            ///< of the registration's constraint matrix (eigenvalues per correspondence)
+    Degeneracy degeneracy;            ///< of the registration's constraint matrix, weak translations probed
     Matrix6d H = Matrix6d::Zero();
     Matrix6d covariance = Matrix6d::Zero();  ///< rmse^2 H^-1 on constrained directions; 1e6 on degenerate ones
     core::PoseStatus status = core::PoseStatus::ok;

@@ -11,7 +11,9 @@
 namespace edgepose::est {
 
 struct Degeneracy {
-  Vector6d eigenvalues = Vector6d::Zero();  ///< of H / correspondences, ascending
+  /// Of H / correspondences, ascending; a probed direction (IcpConfig::probe_below) has its
+  /// probed value instead, and the degenerate ones come first.
+  Vector6d eigenvalues = Vector6d::Zero();
   Matrix6d eigenvectors = Matrix6d::Identity();
   int degenerate_count = 0;  ///< eigenvalues below the threshold
   /// Of those, the last ones: directions the constraint matrix called constrained and a
