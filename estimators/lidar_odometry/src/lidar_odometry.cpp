@@ -32,8 +32,7 @@ constexpr double kMapRedeskewRad = 0.15 * 3.14159265358979323846 / 180.0;
 // a higher bar would keep it held where it is seen.
 Eigen::Vector3d held_translation(const Degeneracy& d) {
   for (int i = d.degenerate_count - d.probed_count; i < d.degenerate_count; ++i) {
-    const Eigen::Vector3d t = d.eigenvectors.col(i).head<3>();
-    if (t.squaredNorm() >= 0.5) return t.normalized();
+    if (mostly_translation(d.eigenvectors.col(i))) return d.eigenvectors.col(i).head<3>().normalized();
   }
   return Eigen::Vector3d::Zero();
 }
@@ -43,9 +42,7 @@ Eigen::Vector3d held_translation(const Degeneracy& d) {
 bool clearly_constrained(const Degeneracy& d, const IcpConfig& icp) {
   if (d.degenerate_count > 0) return false;
   for (int i = 0; i < 6; ++i) {
-    if (d.eigenvectors.col(i).head<3>().squaredNorm() >= 0.5 && d.eigenvalues(i) < icp.probe_release * icp.probe_threshold) {
-      return false;
-    }
+    if (mostly_translation(d.eigenvectors.col(i)) && d.eigenvalues(i) < icp.probe_release * icp.probe_threshold) return false;
   }
   return true;
 }
@@ -241,9 +238,8 @@ IcpResult LidarOdometry::register_sweep(const Eigen::Isometry3d& initial, double
 void LidarOdometry::gate_by_prior(IcpResult& icp, const Eigen::Isometry3d& predicted) const noexcept {
   for (int i = 0; i < 6; ++i) {
     if (icp.degeneracy.eigenvalues(i) >= config_.prior_gate_constraint) break;  // ascending
-    const Eigen::Vector3d direction = icp.degeneracy.eigenvectors.col(i).head<3>();
-    if (direction.squaredNorm() < 0.5) continue;  // mostly a rotation: the gate is on position
-    const Eigen::Vector3d d = direction.normalized();
+    if (!mostly_translation(icp.degeneracy.eigenvectors.col(i))) continue;  // the gate is on position
+    const Eigen::Vector3d d = icp.degeneracy.eigenvectors.col(i).head<3>().normalized();
     const double moved = d.dot(icp.T_map_source.translation() - predicted.translation());
     const double excess = moved - std::clamp(moved, -config_.prior_gate_m, config_.prior_gate_m);
     if (excess == 0) continue;

@@ -140,7 +140,7 @@ void probe_weak_directions(std::span<const Eigen::Vector3d> source, const VoxelM
   for (int i = d.degenerate_count; i < 6 && weak.cols() < 3; ++i) {
     const Vector6d v = d.eigenvectors.col(i);
     if (d.eigenvalues(i) >= config.probe_below) break;
-    if (v.head<3>().squaredNorm() < 0.5) continue;  // mostly a rotation: a step of metres means nothing
+    if (!mostly_translation(v)) continue;  // a step of metres along a rotation means nothing
     weak_index[weak.cols()] = i;
     weak.conservativeResize(Eigen::NoChange, weak.cols() + 1);  // within its fixed maximum: no allocation
     weak.col(weak.cols() - 1) = v;

@@ -28,6 +28,10 @@ struct Degeneracy {
 /// eigenvalues of H/n below `threshold` are degenerate. Never allocates.
 Degeneracy analyse_degeneracy(const Matrix6d& H, std::size_t n, double threshold) noexcept;
 
+/// Whether a unit [t (m); r (rad)] direction is mostly a translation: the probe, the prior's
+/// gate and the held direction act on positions only.
+inline bool mostly_translation(const Vector6d& v) noexcept { return v.head<3>().squaredNorm() >= 0.5; }
+
 /// Axes of a body frame (rotation R_world_body) that a degenerate eigenvector mostly points
 /// along, as PoseMsg::degenerate_axes bits [tx ty tz rx ry rz].
 std::uint8_t degenerate_axes(const Degeneracy& d, const Eigen::Matrix3d& R_world_body) noexcept;
