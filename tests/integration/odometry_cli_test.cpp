@@ -59,6 +59,19 @@ double json_number(const std::string& json, const std::string& key) {
   return at == std::string::npos ? -1.0 : std::stod(json.substr(at + key.size() + 4));
 }
 
+// Simulates `sweeps` sweeps of the featureless box (seed empty: the simulator's default)
+// into DIR/seq and returns DIR, or "" on failure.
+std::string simulate_box(const std::string& tag, const std::string& seed, const std::string& sweeps) {
+  const std::string dir = scratch_dir(tag + seed);
+  std::vector<std::string> sim = {"tunnel-sim", "--preset", "featureless", "--sweeps", sweeps, "--out", dir + "/seq"};
+  if (!seed.empty()) sim.insert(sim.end(), {"--seed", seed});
+  return run_cli(sim, 120000).exit_code == 0 ? dir : std::string();
+}
+
+std::string seed_name(const ::testing::TestParamInfo<const char*>& p) {
+  return p.param[0] != '\0' ? std::string("seed") + p.param : std::string("default_seed");
+}
+
 // The smooth featureless box constrains nothing along its axis: with a flight controller's
 // motion estimate (tunnel-sim's prior.txt: 5 % long, noisy) every sweep after the first is
 // flagged degenerate, the along-axis motion is the prior's (so the error is the prior's, not
@@ -71,10 +84,8 @@ TEST_P(FeaturelessBox, IsFlaggedAndHoldsTheExternalPrior) {
   const bool emulated = !std::string(EDGEPOSE_CLI_EMULATOR).empty();
   const std::string sweeps = emulated ? "15" : "60";
   const std::string seed = GetParam();  // empty: the simulator's default
-  const std::string dir = scratch_dir("odometry-featureless" + seed);
-  std::vector<std::string> sim = {"tunnel-sim", "--preset", "featureless", "--sweeps", sweeps, "--out", dir + "/seq"};
-  if (!seed.empty()) sim.insert(sim.end(), {"--seed", seed});
-  ASSERT_EQ(run_cli(sim, 120000).exit_code, 0);
+  const std::string dir = simulate_box("odometry-featureless", seed, sweeps);
+  ASSERT_FALSE(dir.empty());
   const CliResult odo = run_cli({"odometry", "--input", dir + "/seq", "--prior", dir + "/seq/prior.txt", "--output",
                                  dir + "/est.txt", "--json"}, 300000);
   ASSERT_EQ(odo.exit_code, 0) << odo.err;
@@ -105,10 +116,8 @@ class FeaturelessBoxWithoutPrior : public ::testing::TestWithParam<const char*> 
 
 TEST_P(FeaturelessBoxWithoutPrior, IsFlagged) {
   const std::string seed = GetParam();
-  const std::string dir = scratch_dir("odometry-featureless-noprior" + seed);
-  std::vector<std::string> sim = {"tunnel-sim", "--preset", "featureless", "--sweeps", "60", "--out", dir + "/seq"};
-  if (!seed.empty()) sim.insert(sim.end(), {"--seed", seed});
-  ASSERT_EQ(run_cli(sim, 120000).exit_code, 0);
+  const std::string dir = simulate_box("odometry-featureless-noprior", seed, "60");
+  ASSERT_FALSE(dir.empty());
   const CliResult odo = run_cli({"odometry", "--input", dir + "/seq", "--output", dir + "/est.txt", "--json"}, 600000);
   ASSERT_EQ(odo.exit_code, 0) << odo.err;
   const CliResult est = run_cli({"eval-traj", "--estimate", dir + "/est.txt", "--ground-truth", dir + "/seq/poses.txt", "--json"});
@@ -118,15 +127,9 @@ TEST_P(FeaturelessBoxWithoutPrior, IsFlagged) {
   EXPECT_GE(json_number(odo.out, "degenerate_frames"), 0.8 * (json_number(odo.out, "frames") - 1));
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBoxWithoutPrior, ::testing::Values("", "3"),
-                         [](const ::testing::TestParamInfo<const char*>& p) {
-                           return p.param[0] != '\0' ? std::string("seed") + p.param : std::string("default_seed");
-                         });
+INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBoxWithoutPrior, ::testing::Values("", "3"), seed_name);
 
-INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBox, ::testing::Values("", "9"),
-                         [](const ::testing::TestParamInfo<const char*>& p) {
-                           return p.param[0] != '\0' ? std::string("seed") + p.param : std::string("default_seed");
-                         });
+INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBox, ::testing::Values("", "9"), seed_name);
 
 // A prior file must cover every sweep.
 TEST(OdometryCli, APriorShorterThanTheInputIsAClearError) {
