@@ -106,11 +106,13 @@ TEST_P(FeaturelessBox, IsFlaggedAndHoldsTheExternalPrior) {
 // still say so: the probe of its cost (constraint_probe.hpp) finds the axis's constraint an
 // artefact of the floor's normals and flags the sweep, where the constraint matrix alone
 // flagged 5-19 of 200 (docs/lidar-odometry.md, "The probe"). The estimate then holds the
-// last clearly measured velocity along it (none here: it stands still, flagged). Backward
-// steps are printed, not asserted (default seed 4, seed 3 1 in 60 sweeps), and other seeds
-// are known to fail even the flag count: a young map (the first 10-20 sweeps) still lets the
-// estimate slide, and seed 9 flags 30 of the first 60 sweeps, seed 5 45 (with 52 backward
-// steps). Issue 3 stays open on them. 60 sweeps under emulation too: the first 15 are the
+// velocity of the last run of clearly measured sweeps along it (none here: it stands still,
+// flagged), and must not hold a slide: seeds 5 and 31 stepped back on 52 and 55 of their
+// first 60 sweeps before a held direction had to be probed along itself and a trusted motion
+// needed three clear sweeps in a row (now 1 and 4; default seed 2, seed 3 1). Seeds 9, 17
+// and 37 still fail the flag count (17-38 of 59: there the floor's tilted normals claim
+// 0.025-0.04 along the axis, above probe_below, so it is not probed) and step back 5-16
+// times; issue 3 stays open on them. 60 sweeps under emulation too: the first 15 are the
 // hardest.
 class FeaturelessBoxWithoutPrior : public ::testing::TestWithParam<const char*> {};
 
@@ -124,10 +126,12 @@ TEST_P(FeaturelessBoxWithoutPrior, IsFlagged) {
   ASSERT_EQ(est.exit_code, 0) << est.err;
   std::printf("featureless box seed '%s' without a prior, 60 sweeps: %s\n  estimate %s\n", seed.c_str(), odo.out.c_str(),
               est.out.c_str());
-  EXPECT_GE(json_number(odo.out, "degenerate_frames"), 0.8 * (json_number(odo.out, "frames") - 1));
+  const double sweeps = json_number(odo.out, "frames") - 1;
+  EXPECT_GE(json_number(odo.out, "degenerate_frames"), 0.8 * sweeps);
+  EXPECT_LE(json_number(est.out, "backward_steps"), 0.1 * sweeps);
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBoxWithoutPrior, ::testing::Values("", "3"), seed_name);
+INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBoxWithoutPrior, ::testing::Values("", "3", "5", "31"), seed_name);
 
 INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBox, ::testing::Values("", "9"), seed_name);
 

@@ -546,6 +546,52 @@ std::vector<Eigen::Vector3d> corridor_with_end_wall(unsigned seed) {
   return pts;
 }
 
+// The direction held last time is probed along itself when no weak direction lies near it:
+// here the tilted normals claim more along the axis than probe_below, so no eigenvector is
+// probed, and without the held direction the axis is not reported (free to slide; in this
+// scene it moves 5 mm). Held, it is reported and kept at the prior, until a probe along it
+// finds a constraint (the wall).
+TEST(Icp, AHeldDirectionStaysHeldUntilAProbeAlongItFindsAConstraint) {
+  const auto target = corridor(20, false);
+  VoxelMap map({0.3, 20, 100}, 100000);
+  add_with_tilted_normals(map, target, 0.1);
+  std::vector<Eigen::Vector3d> source;
+  const Eigen::Isometry3d truth = se3_exp((Vector6d() << 0.5, 0.05, -0.03, 0.0, 0.0, 0.02).finished());
+  for (const auto& p : corridor(6, false, 1)) source.push_back(truth.inverse() * p);
+  Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
+  prior.translation().x() = 0.3;
+  IcpConfig cfg;
+  cfg.degeneracy_threshold = 0.0005;
+  const IcpResult unprobed = align(source, map, prior, 1.0, 0.3, cfg);
+  cfg.probe_below = 0.5 * linear_constraint_along_x(unprobed);  // below what the axis claims
+  const IcpResult free = align(source, map, prior, 1.0, 0.3, cfg);
+  EXPECT_EQ(free.degeneracy.degenerate_count, 0) << "nothing weak enough to be probed";
+
+  cfg.held_direction = Eigen::Vector3d(-1, 0, 0);  // a sign is no direction
+  const IcpResult held = align(source, map, prior, 1.0, 0.3, cfg);
+  std::printf("axis claims %.5f; not held x = %.3f, held x = %.3f\n", linear_constraint_along_x(unprobed),
+              free.T_map_source.translation().x(), held.T_map_source.translation().x());
+  ASSERT_EQ(held.degeneracy.degenerate_count, 1);
+  EXPECT_EQ(held.degeneracy.probed_count, 1);
+  EXPECT_NE(degenerate_axes(held.degeneracy, held.T_map_source.rotation()) & 1U, 0U) << "tx flagged";
+  EXPECT_NEAR(held.T_map_source.translation().x(), 0.3, 0.005) << "held at the prior";
+  EXPECT_NEAR(held.T_map_source.translation().y(), 0.05, 0.01) << "across the axis it is corrected";
+  EXPECT_NEAR(held.T_map_source.translation().z(), -0.03, 0.01);
+  const Matrix6d& V = held.degeneracy.eigenvectors;
+  EXPECT_TRUE((V.transpose() * V).isIdentity(1e-9)) << "the basis stays orthonormal";
+
+  // A wall across the corridor: the held direction is measured along itself and let go.
+  VoxelMap walled_map({0.5, 40, 100}, 100000);
+  add_with_tilted_normals(walled_map, corridor_with_end_wall(0), 0.1);
+  std::vector<Eigen::Vector3d> walled_source;
+  for (const auto& p : corridor_with_end_wall(1)) {
+    if (p.x() > -3) walled_source.push_back(truth.inverse() * p);
+  }
+  const IcpResult released = align(walled_source, walled_map, prior, 1.0, 0.3, cfg);
+  EXPECT_EQ(released.degeneracy.degenerate_count, 0);
+  EXPECT_NEAR(released.T_map_source.translation().x(), 0.5, 0.01) << "the wall corrects the prior";
+}
+
 TEST(Icp, AProbeKeepsTheConstraintOfAWallAcrossTheCorridor) {
   const auto target = corridor_with_end_wall(0);
   VoxelMap map({0.5, 40, 100}, 100000);  // the odometry's voxel: its search reaches a step of 0.5 m and more

@@ -47,6 +47,15 @@ bool clearly_constrained(const Degeneracy& d, const IcpConfig& icp) {
   return true;
 }
 
+// A motion is trusted (the velocity a held direction keeps) only on the third sweep in a row
+// on which every translation was clearly constrained. In the featureless box a young map lets
+// the weakest probe read just above the release bar on one or two sweeps, and what the
+// registration slid there was held for the rest of the flight: seed 31 held 2 cm a sweep
+// backwards (196 backward steps in 200), seed 11 0.9 m a sweep forwards. A run of three
+// (or five: the same on twelve box seeds) has them stand still; the mixed roadway's smooth
+// stretch begins after hundreds of such sweeps.
+constexpr int kTrustedRun = 3;
+
 void reserve_all(std::vector<Eigen::Vector3d>& v, std::size_t n) { v.reserve(n); }
 }  // namespace
 
@@ -86,6 +95,7 @@ void LidarOdometry::reset() noexcept {
   first_ = true;
   second_ = false;
   held_direction_.setZero();
+  clear_run_ = 0;
 }
 
 std::size_t LidarOdometry::crop(const core::PointsView& sweep) noexcept {
@@ -364,7 +374,8 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
       const Eigen::Vector3d u = pose_.linear().transpose() * held;  // in the lidar frame of the last sweep
       delta.translation() += u * u.dot(trusted_delta_.translation() - delta.translation());
     }
-    if (clearly_constrained(icp.degeneracy, config_.icp)) trusted_delta_ = delta;
+    clear_run_ = clearly_constrained(icp.degeneracy, config_.icp) ? clear_run_ + 1 : 0;
+    if (clear_run_ >= kTrustedRun) trusted_delta_ = delta;
     last_delta_ = delta;
     held_direction_ = held_now;
   }

@@ -122,6 +122,43 @@ void accumulate(std::span<const Eigen::Vector3d> source, std::span<const Eigen::
   }
 }
 
+// A direction the caller held last time stays held until a probe along it, not along this
+// registration's eigenvectors, finds probe_release times probe_threshold: the eigenvectors
+// turn between sweeps (early in the box the axis mixes with the weakly seen height, and the
+// mix carries the height's constraint), and a weak direction turned away from the held one
+// would let it go with nothing measured along it. The held direction goes into the basis as
+// the last degenerate one, in place of the constrained eigenvector most along it; the others
+// are made orthonormal to it (Gram-Schmidt) and keep their eigenvalues.
+void hold_unproven_direction(std::span<const Eigen::Vector3d> source, const VoxelMap& map, const Eigen::Isometry3d& T,
+                             double max_correspondence_m, const IcpConfig& config, Degeneracy& d) {
+  if (config.held_direction.isZero(0) || d.degenerate_count == 6) return;
+  for (int i = 0; i < d.degenerate_count; ++i) {
+    const Vector6d v = d.eigenvectors.col(i);
+    if (mostly_translation(v) && std::abs(v.head<3>().normalized().dot(config.held_direction)) > kHeldCos) return;
+  }
+  Directions held(6, 1);
+  held.col(0) << config.held_direction.normalized(), Eigen::Vector3d::Zero();
+  const double value = probe_constraint(source, map, T, held, config.probe_step_m, max_correspondence_m)(0, 0);
+  if (value >= config.probe_release * config.probe_threshold) return;
+  int replaced = d.degenerate_count;
+  for (int i = d.degenerate_count + 1; i < 6; ++i) {
+    if (std::abs(d.eigenvectors.col(i).dot(held.col(0))) > std::abs(d.eigenvectors.col(replaced).dot(held.col(0)))) replaced = i;
+  }
+  for (int i = replaced; i > d.degenerate_count; --i) {
+    d.eigenvectors.col(i) = d.eigenvectors.col(i - 1);
+    d.eigenvalues(i) = d.eigenvalues(i - 1);
+  }
+  d.eigenvectors.col(d.degenerate_count) = held.col(0);
+  d.eigenvalues(d.degenerate_count) = value;
+  for (int i = 0; i < 6; ++i) {
+    Vector6d v = d.eigenvectors.col(i);
+    for (int k = 0; k < i; ++k) v -= d.eigenvectors.col(k).dot(v) * d.eigenvectors.col(k);
+    d.eigenvectors.col(i) = v.normalized();
+  }
+  ++d.degenerate_count;
+  ++d.probed_count;
+}
+
 // The weak translation directions (constraint from the degeneracy threshold up to
 // probe_below) are probed together (constraint_probe.hpp) and replaced by the eigenvectors of
 // their probed constraint, which then also stands for their eigenvalues. One is degenerate
@@ -174,6 +211,7 @@ void probe_weak_directions(std::span<const Eigen::Vector3d> source, const VoxelM
     d.probed_count = next - d.degenerate_count;
     d.degenerate_count = next;
   }
+  hold_unproven_direction(source, map, result.T_map_source, max_correspondence_m, config, d);
   if (d.degenerate_count == 0) return;
   Vector6d correction = se3_log(result.T_map_source * initial.inverse());
   Matrix6d keep = Matrix6d::Identity();

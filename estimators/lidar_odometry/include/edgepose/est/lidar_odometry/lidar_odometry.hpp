@@ -214,8 +214,10 @@ class LidarOdometry {
   bool first_ = true;
   bool second_ = false;
   Eigen::Vector3d held_direction_ = Eigen::Vector3d::Zero();  // of the last sweep's probe (IcpConfig)
-  // The last sweep's motion where every direction was clearly constrained (clearly_constrained()).
+  // The last sweep's motion where every direction was clearly constrained (clearly_constrained())
+  // on kTrustedRun sweeps in a row; clear_run_ counts them.
   Eigen::Isometry3d trusted_delta_ = Eigen::Isometry3d::Identity();
+  int clear_run_ = 0;
 };
 
 }  // namespace edgepose::est

@@ -46,7 +46,9 @@ struct IcpConfig {
   /// A direction within 45 deg of held_direction (the translation the caller's previous
   /// registration held; zero: none) counts as constrained again only at probe_release times
   /// probe_threshold (a Schmitt trigger): a probe deciding each sweep anew flickers near its
-  /// threshold, and every flicker lets the estimate slide along the direction.
+  /// threshold, and every flicker lets the estimate slide along the direction. Where no
+  /// weak direction lies near held_direction it is probed along itself, and stays held
+  /// (degenerate) below the same bar.
   double probe_release = 5.0;
   Eigen::Vector3d held_direction = Eigen::Vector3d::Zero();
   double damping = 0.0;  ///< Levenberg-Marquardt-style lambda added to H's diagonal (0: Gauss-Newton)
