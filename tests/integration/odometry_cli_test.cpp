@@ -106,14 +106,13 @@ TEST_P(FeaturelessBox, IsFlaggedAndHoldsTheExternalPrior) {
 // still say so: the probe of its cost (constraint_probe.hpp) finds the axis's constraint an
 // artefact of the floor's normals and flags the sweep, where the constraint matrix alone
 // flagged 5-19 of 200 (docs/lidar-odometry.md, "The probe"). The estimate then holds the
-// velocity of the last run of clearly measured sweeps along it (none here: it stands still,
-// flagged), and must not hold a slide: seeds 5 and 31 stepped back on 52 and 55 of their
-// first 60 sweeps before a held direction had to be probed along itself and a trusted motion
-// needed three clear sweeps in a row (now 1 and 4; default seed 2, seed 3 1). Seeds 9, 17
-// and 37 still fail the flag count (17-38 of 59: there the floor's tilted normals claim
-// 0.025-0.04 along the axis, above probe_below, so it is not probed) and step back 5-16
-// times; issue 3 stays open on them. 60 sweeps under emulation too: the first 15 are the
-// hardest.
+// trusted velocity along it (none here: it stands still, flagged), and must not hold a slide.
+// In their first 60 sweeps seeds 5 and 31 stepped back 52 and 55 times before a held direction
+// had to be probed along itself and a motion needed three clear sweeps in a row (then 1 and
+// 4), and seed 17 was flagged on 17 of 59 before the map's planes needed a second spread
+// (then 49); now default, 3, 5, 17, 31 step back 0, 0, 2, 4, 1 times. Seeds 9 and 37 still
+// step back 7 and 6 times in 60 sweeps; issue 3 stays open on them. 60 sweeps under
+// emulation too: the first 15 are the hardest.
 class FeaturelessBoxWithoutPrior : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(FeaturelessBoxWithoutPrior, IsFlagged) {
@@ -131,7 +130,7 @@ TEST_P(FeaturelessBoxWithoutPrior, IsFlagged) {
   EXPECT_LE(json_number(est.out, "backward_steps"), 0.1 * sweeps);
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBoxWithoutPrior, ::testing::Values("", "3", "5", "31"), seed_name);
+INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBoxWithoutPrior, ::testing::Values("", "3", "5", "17", "31"), seed_name);
 
 INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBox, ::testing::Values("", "9"), seed_name);
 

@@ -2,6 +2,7 @@
 #include "edgepose/est/lidar_odometry/lidar_odometry.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -55,6 +56,12 @@ bool clearly_constrained(const Degeneracy& d, const IcpConfig& icp) {
 // (or five: the same on twelve box seeds) has them stand still; the mixed roadway's smooth
 // stretch begins after hundreds of such sweeps.
 constexpr int kTrustedRun = 3;
+// And only along the directions such a sweep constrains by at least this much (the prior's
+// gate calls a direction below it weak, Config::prior_gate_constraint): the box's floor
+// normals, tilted in a young map, claim up to 0.045 along its axis on sweeps that clear the
+// release bar, and the arched roadway's weakest translation, its height, scores a median
+// 0.0017 (mixed roadway) where its axis scores 0.19: their motions are trusted apart.
+constexpr double kTrustedConstraint = 0.06;
 
 void reserve_all(std::vector<Eigen::Vector3d>& v, std::size_t n) { v.reserve(n); }
 }  // namespace
@@ -259,6 +266,27 @@ void LidarOdometry::gate_by_prior(IcpResult& icp, const Eigen::Isometry3d& predi
   }
 }
 
+void LidarOdometry::trust(const Eigen::Isometry3d& delta, const Degeneracy& d) noexcept {
+  // The translation constraint of the registration, in the lidar frame of the last sweep
+  // (delta's): the eigenvectors that are mostly translations, weighted by their eigenvalues.
+  Eigen::Matrix3d constraint = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < 6; ++i) {
+    const Vector6d v = d.eigenvectors.col(i);
+    if (!mostly_translation(v)) continue;
+    const Eigen::Vector3d u = pose_.linear().transpose() * v.head<3>().normalized();
+    constraint += d.eigenvalues(i) * u * u.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(constraint);
+  const Eigen::Vector3d change = delta.translation() - trusted_delta_.translation();
+  for (int k = 0; k < 3; ++k) {
+    if (eig.eigenvalues()(k) < kTrustedConstraint) continue;
+    const Eigen::Vector3d u = eig.eigenvectors().col(k);
+    trusted_delta_.translation() += u * u.dot(change);
+  }
+  trusted_delta_.linear() = delta.linear();
+}
+
 LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const std::optional<Prior>& prior) noexcept {
   Result result;
   result.points_in = sweep.size();
@@ -375,7 +403,7 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
       delta.translation() += u * u.dot(trusted_delta_.translation() - delta.translation());
     }
     clear_run_ = clearly_constrained(icp.degeneracy, config_.icp) ? clear_run_ + 1 : 0;
-    if (clear_run_ >= kTrustedRun) trusted_delta_ = delta;
+    if (clear_run_ >= kTrustedRun) trust(delta, icp.degeneracy);
     last_delta_ = delta;
     held_direction_ = held_now;
   }

@@ -13,15 +13,14 @@ namespace {
 // Pauly et al. 2002 surface variation: thin across the surface, spread along it in two
 // directions (the same tests VoxelMap applies to its voxels' planes).
 constexpr double kPlanarRatio = 0.1;
-constexpr double kMinSpreadRatio = 0.05;
 }  // namespace
 
-bool plane_normal(const Eigen::Matrix3d& cov, Eigen::Vector3d& normal) noexcept {
+bool plane_normal(const Eigen::Matrix3d& cov, Eigen::Vector3d& normal, double min_spread_ratio) noexcept {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(cov);
   const Eigen::Vector3d ev = eig.eigenvalues().cwiseMax(0.0);  // ascending
   normal = eig.eigenvectors().col(0);
-  return ev(0) < kPlanarRatio * ev(1) && ev(1) > kMinSpreadRatio * ev(2);
+  return ev(0) < kPlanarRatio * ev(1) && ev(1) > min_spread_ratio * ev(2);
 }
 
 ScanNormals::ScanNormals(const Config& config, std::size_t max_points)

@@ -14,6 +14,12 @@ namespace edgepose::est {
 
 namespace {
 constexpr int kMinShapePoints = 5;
+// A plane in the map must spread along its second axis by at least this fraction of its first
+// (eigenvalues), four times a sweep's own test (plane_normal): the map holds rings of many
+// sweeps, and a held estimate stacks each sweep's floor ring onto the last one's, a ribbon a
+// few centimetres high that the sweep's test takes for a wall across the roadway (tilted
+// 40-50 deg towards the axis on box seed 17; docs/lidar-odometry.md, "The probe").
+constexpr double kMapMinSpreadRatio = 0.2;
 // The smallest room the index is sized for (it grows by doubling as voxels are added).
 constexpr std::size_t kMinIndexRoom = 1024;
 // NDT covariances are regularised so the smallest eigenvalue is at least this fraction of the
@@ -224,7 +230,7 @@ Eigen::Matrix3d VoxelMap::Moments::covariance() const noexcept {
 
 bool VoxelMap::fit_normal(const Eigen::Vector3d& q, double radius_m, Eigen::Vector3d& normal) const noexcept {
   const Moments m = moments_around(voxel_of(q, inv_voxel_), q, radius_m);
-  return m.n >= kMinShapePoints && plane_normal(m.covariance(), normal);
+  return m.n >= kMinShapePoints && plane_normal(m.covariance(), normal, kMapMinSpreadRatio);
 }
 
 const VoxelMap::Shape& VoxelMap::shape(std::int32_t voxel) const noexcept {
@@ -249,7 +255,7 @@ const VoxelMap::Shape& VoxelMap::shape(std::int32_t voxel) const noexcept {
   eig.computeDirect(cov);
   const Eigen::Vector3d ev = eig.eigenvalues().cwiseMax(0.0);  // ascending
   s.mean = center + mean_d;
-  s.planar = plane_normal(cov, s.normal);
+  s.planar = plane_normal(cov, s.normal, kMapMinSpreadRatio);
   const double floor = std::max(ev(2) * kNdtMinEigenRatio, 1e-6);
   s.information = eig.eigenvectors() * ev.cwiseMax(floor).cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
   s.valid = true;

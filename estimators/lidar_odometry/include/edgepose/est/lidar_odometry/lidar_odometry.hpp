@@ -194,6 +194,10 @@ class LidarOdometry {
   /// The prior's innovation gate (Config::prior_gate_m): along weakly constrained directions,
   /// moves the registered pose back to within the gate of the prior's prediction.
   void gate_by_prior(IcpResult& icp, const Eigen::Isometry3d& predicted) const noexcept;
+  /// Takes a clearly measured motion (`delta`, registered with constraint `d`) as the trusted
+  /// one along the translations it constrains by kTrustedConstraint; elsewhere the trusted
+  /// translation stays the one measured last where they were.
+  void trust(const Eigen::Isometry3d& delta, const Degeneracy& d) noexcept;
 
   Config config_;
   Capacity capacity_;
@@ -214,8 +218,8 @@ class LidarOdometry {
   bool first_ = true;
   bool second_ = false;
   Eigen::Vector3d held_direction_ = Eigen::Vector3d::Zero();  // of the last sweep's probe (IcpConfig)
-  // The last sweep's motion where every direction was clearly constrained (clearly_constrained())
-  // on kTrustedRun sweeps in a row; clear_run_ counts them.
+  // The motion a held direction keeps (trust()), from runs of kTrustedRun sweeps on which
+  // every direction was clearly constrained (clearly_constrained()); clear_run_ counts them.
   Eigen::Isometry3d trusted_delta_ = Eigen::Isometry3d::Identity();
   int clear_run_ = 0;
 };

@@ -13,8 +13,11 @@
 namespace edgepose::est {
 
 /// The normal of a neighbourhood with covariance `cov` if it is a plane spread in two
-/// directions (Pauly et al. 2002 surface variation): thin across, wide along both in-plane axes.
-bool plane_normal(const Eigen::Matrix3d& cov, Eigen::Vector3d& normal) noexcept;
+/// directions (Pauly et al. 2002 surface variation): thin across, wide along both in-plane axes
+/// (the second eigenvalue at least `min_spread_ratio` of the largest).
+inline constexpr double kSweepMinSpreadRatio = 0.05;
+bool plane_normal(const Eigen::Matrix3d& cov, Eigen::Vector3d& normal,
+                  double min_spread_ratio = kSweepMinSpreadRatio) noexcept;
 
 class ScanNormals {
  public:

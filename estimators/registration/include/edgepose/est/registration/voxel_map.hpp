@@ -58,8 +58,9 @@ class VoxelMap {
   bool nearest(const Eigen::Vector3d& q, double max_distance_m, Neighbour& out) const noexcept;
 
   /// The plane through the map points within `radius_m` (at most one voxel size) of q, when
-  /// they form one (plane_normal). Earlier sweeps' rings cross a surface one sweep sees as a
-  /// single ring (a floor at grazing incidence).
+  /// they form one (plane_normal, with a second spread of at least 0.2 of the first: stacked
+  /// rings are a ribbon, not a plane). Earlier sweeps' rings cross a surface one sweep sees
+  /// as a single ring (a floor at grazing incidence).
   bool fit_normal(const Eigen::Vector3d& q, double radius_m, Eigen::Vector3d& normal) const noexcept;
 
   /// Plane and distribution around a voxel: of the points in it and its 26 neighbours within
@@ -69,7 +70,7 @@ class VoxelMap {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< eigenvector of the smallest eigenvalue
     Eigen::Matrix3d information = Eigen::Matrix3d::Zero();  ///< regularised inverse covariance (NDT)
-    bool planar = false;   ///< enough points and a clear smallest eigenvalue: a usable normal
+    bool planar = false;   ///< enough points, a clear smallest eigenvalue and spread along two axes (fit_normal's test)
     bool valid = false;    ///< at least 5 points
   };
   const Shape& shape(std::int32_t voxel) const noexcept;
