@@ -505,35 +505,6 @@ double probed_along_x(const std::vector<Eigen::Vector3d>& source, const VoxelMap
   return probe_constraint(source, map, T, x, 0.5, 1.0)(0, 0);
 }
 
-TEST(Icp, AProbeFindsNoConstraintAlongACorridorWhereTiltedNormalsClaimOne) {
-  const auto target = corridor(20, false);
-  VoxelMap map({0.3, 20, 100}, 100000);
-  add_with_tilted_normals(map, target, 0.1);
-  std::vector<Eigen::Vector3d> source;
-  const Eigen::Isometry3d truth = se3_exp((Vector6d() << 0.5, 0.05, -0.03, 0.0, 0.0, 0.02).finished());
-  for (const auto& p : corridor(6, false, 1)) source.push_back(truth.inverse() * p);
-  Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
-  prior.translation().x() = 0.3;
-  IcpConfig cfg;
-  cfg.degeneracy_threshold = 0.0005;
-  const IcpResult unprobed = align(source, map, prior, 1.0, 0.3, cfg);
-  const double linear = linear_constraint_along_x(unprobed);
-  const double probed = probed_along_x(source, map, unprobed.T_map_source);
-  std::printf("corridor, tilted normals: along the axis %.5f linearised, %.5f probed; slid to x = %.3f\n", linear,
-              probed, unprobed.T_map_source.translation().x());
-  EXPECT_GT(linear, cfg.degeneracy_threshold) << "the tilted normals must fool the constraint matrix";
-  EXPECT_LT(probed, 0.1 * linear);
-
-  cfg.probe_below = 0.03;
-  const IcpResult r = align(source, map, prior, 1.0, 0.3, cfg);
-  ASSERT_GE(r.degeneracy.degenerate_count, 1);
-  EXPECT_GE(r.degeneracy.probed_count, 1);
-  EXPECT_NE(degenerate_axes(r.degeneracy, r.T_map_source.rotation()) & 1U, 0U) << "tx flagged";
-  EXPECT_NEAR(r.T_map_source.translation().x(), 0.3, 0.005) << "along the axis the prior is kept, not slid";
-  EXPECT_NEAR(r.T_map_source.translation().y(), 0.05, 0.01) << "across the axis it is corrected";
-  EXPECT_NEAR(r.T_map_source.translation().z(), -0.03, 0.01);
-}
-
 // A wall across the corridor, as a dead end or a stopping seal is: moved along the axis by
 // the probe's step, its points stay nearest to it and the cost rises as linearised.
 std::vector<Eigen::Vector3d> corridor_with_end_wall(unsigned seed) {
@@ -546,31 +517,72 @@ std::vector<Eigen::Vector3d> corridor_with_end_wall(unsigned seed) {
   return pts;
 }
 
+// A map of the featureless corridor whose normals carry 0.1 rad of fit noise, and a sweep of
+// it taken at `truth`: the corridor 6 m long, or with the end wall (the odometry's 0.5 m voxel,
+// whose search reaches a step of 0.5 m and more) the part from 3 m behind the sensor on.
+struct TiltedCorridor {
+  VoxelMap map;
+  std::vector<Eigen::Vector3d> source;
+
+  TiltedCorridor(bool end_wall, const Eigen::Isometry3d& truth)
+      : map(end_wall ? VoxelMap::Config{0.5, 40, 100} : VoxelMap::Config{0.3, 20, 100}, 100000) {
+    add_with_tilted_normals(map, end_wall ? corridor_with_end_wall(0) : corridor(20, false), 0.1);
+    for (const auto& p : end_wall ? corridor_with_end_wall(1) : corridor(6, false, 1)) {
+      if (!end_wall || p.x() > -3) source.push_back(truth.inverse() * p);
+    }
+  }
+};
+
+Eigen::Isometry3d corridor_truth(double x) {
+  return se3_exp((Vector6d() << x, 0.05, -0.03, 0.0, 0.0, 0.02).finished());
+}
+
+Eigen::Isometry3d corridor_prior() {
+  Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
+  prior.translation().x() = 0.3;
+  return prior;
+}
+
+TEST(Icp, AProbeFindsNoConstraintAlongACorridorWhereTiltedNormalsClaimOne) {
+  const TiltedCorridor scene(false, corridor_truth(0.5));
+  IcpConfig cfg;
+  cfg.degeneracy_threshold = 0.0005;
+  const IcpResult unprobed = align(scene.source, scene.map, corridor_prior(), 1.0, 0.3, cfg);
+  const double linear = linear_constraint_along_x(unprobed);
+  const double probed = probed_along_x(scene.source, scene.map, unprobed.T_map_source);
+  std::printf("corridor, tilted normals: along the axis %.5f linearised, %.5f probed; slid to x = %.3f\n", linear,
+              probed, unprobed.T_map_source.translation().x());
+  EXPECT_GT(linear, cfg.degeneracy_threshold) << "the tilted normals must fool the constraint matrix";
+  EXPECT_LT(probed, 0.1 * linear);
+
+  cfg.probe_below = 0.03;
+  const IcpResult r = align(scene.source, scene.map, corridor_prior(), 1.0, 0.3, cfg);
+  ASSERT_GE(r.degeneracy.degenerate_count, 1);
+  EXPECT_GE(r.degeneracy.probed_count, 1);
+  EXPECT_NE(degenerate_axes(r.degeneracy, r.T_map_source.rotation()) & 1U, 0U) << "tx flagged";
+  EXPECT_NEAR(r.T_map_source.translation().x(), 0.3, 0.005) << "along the axis the prior is kept, not slid";
+  EXPECT_NEAR(r.T_map_source.translation().y(), 0.05, 0.01) << "across the axis it is corrected";
+  EXPECT_NEAR(r.T_map_source.translation().z(), -0.03, 0.01);
+}
+
 // The direction held last time is probed along itself when no weak direction lies near it:
 // here the tilted normals claim more along the axis than probe_below, so no eigenvector is
 // probed, and without the held direction the axis is not reported (free to slide; in this
 // scene it moves 5 mm). Held, it is reported and kept at the prior, until a probe along it
 // finds a constraint (the wall).
 TEST(Icp, AHeldDirectionStaysHeldUntilAProbeAlongItFindsAConstraint) {
-  const auto target = corridor(20, false);
-  VoxelMap map({0.3, 20, 100}, 100000);
-  add_with_tilted_normals(map, target, 0.1);
-  std::vector<Eigen::Vector3d> source;
-  const Eigen::Isometry3d truth = se3_exp((Vector6d() << 0.5, 0.05, -0.03, 0.0, 0.0, 0.02).finished());
-  for (const auto& p : corridor(6, false, 1)) source.push_back(truth.inverse() * p);
-  Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();
-  prior.translation().x() = 0.3;
+  const TiltedCorridor scene(false, corridor_truth(0.5));
   IcpConfig cfg;
   cfg.degeneracy_threshold = 0.0005;
-  const IcpResult unprobed = align(source, map, prior, 1.0, 0.3, cfg);
-  cfg.probe_below = 0.5 * linear_constraint_along_x(unprobed);  // below what the axis claims
-  const IcpResult free = align(source, map, prior, 1.0, 0.3, cfg);
+  const double claimed = linear_constraint_along_x(align(scene.source, scene.map, corridor_prior(), 1.0, 0.3, cfg));
+  cfg.probe_below = 0.5 * claimed;  // below what the axis claims
+  const IcpResult free = align(scene.source, scene.map, corridor_prior(), 1.0, 0.3, cfg);
   EXPECT_EQ(free.degeneracy.degenerate_count, 0) << "nothing weak enough to be probed";
 
   cfg.held_direction = Eigen::Vector3d(-1, 0, 0);  // a sign is no direction
-  const IcpResult held = align(source, map, prior, 1.0, 0.3, cfg);
-  std::printf("axis claims %.5f; not held x = %.3f, held x = %.3f\n", linear_constraint_along_x(unprobed),
-              free.T_map_source.translation().x(), held.T_map_source.translation().x());
+  const IcpResult held = align(scene.source, scene.map, corridor_prior(), 1.0, 0.3, cfg);
+  std::printf("axis claims %.5f; not held x = %.3f, held x = %.3f\n", claimed, free.T_map_source.translation().x(),
+              held.T_map_source.translation().x());
   ASSERT_EQ(held.degeneracy.degenerate_count, 1);
   EXPECT_EQ(held.degeneracy.probed_count, 1);
   EXPECT_NE(degenerate_axes(held.degeneracy, held.T_map_source.rotation()) & 1U, 0U) << "tx flagged";
@@ -581,32 +593,21 @@ TEST(Icp, AHeldDirectionStaysHeldUntilAProbeAlongItFindsAConstraint) {
   EXPECT_TRUE((V.transpose() * V).isIdentity(1e-9)) << "the basis stays orthonormal";
 
   // A wall across the corridor: the held direction is measured along itself and let go.
-  VoxelMap walled_map({0.5, 40, 100}, 100000);
-  add_with_tilted_normals(walled_map, corridor_with_end_wall(0), 0.1);
-  std::vector<Eigen::Vector3d> walled_source;
-  for (const auto& p : corridor_with_end_wall(1)) {
-    if (p.x() > -3) walled_source.push_back(truth.inverse() * p);
-  }
-  const IcpResult released = align(walled_source, walled_map, prior, 1.0, 0.3, cfg);
+  const TiltedCorridor walled(true, corridor_truth(0.5));
+  const IcpResult released = align(walled.source, walled.map, corridor_prior(), 1.0, 0.3, cfg);
   EXPECT_EQ(released.degeneracy.degenerate_count, 0);
   EXPECT_NEAR(released.T_map_source.translation().x(), 0.5, 0.01) << "the wall corrects the prior";
 }
 
 TEST(Icp, AProbeKeepsTheConstraintOfAWallAcrossTheCorridor) {
-  const auto target = corridor_with_end_wall(0);
-  VoxelMap map({0.5, 40, 100}, 100000);  // the odometry's voxel: its search reaches a step of 0.5 m and more
-  add_with_tilted_normals(map, target, 0.1);
-  std::vector<Eigen::Vector3d> source;
-  const Eigen::Isometry3d truth = se3_exp((Vector6d() << 0.3, 0.05, -0.03, 0.0, 0.0, 0.02).finished());
-  for (const auto& p : corridor_with_end_wall(1)) {
-    if (p.x() > -3) source.push_back(truth.inverse() * p);
-  }
+  const Eigen::Isometry3d truth = corridor_truth(0.3);
+  const TiltedCorridor scene(true, truth);
   IcpConfig cfg;
   cfg.degeneracy_threshold = 0.0005;
   cfg.probe_below = 1.0;  // every translation probed
-  const IcpResult r = align(source, map, Eigen::Isometry3d::Identity(), 1.0, 0.3, cfg);
+  const IcpResult r = align(scene.source, scene.map, Eigen::Isometry3d::Identity(), 1.0, 0.3, cfg);
   const double linear = linear_constraint_along_x(r);
-  const double probed = probed_along_x(source, map, truth);
+  const double probed = probed_along_x(scene.source, scene.map, truth);
   std::printf("corridor with an end wall, tilted normals: along the axis %.5f, probed at the truth %.5f; %.4f m off\n",
               linear, probed, (r.T_map_source.translation() - truth.translation()).norm());
   EXPECT_EQ(r.degeneracy.degenerate_count, 0);
