@@ -53,8 +53,8 @@ bool clearly_constrained(const Degeneracy& d, const IcpConfig& icp) {
 // the weakest probe read just above the release bar on one or two sweeps, and what the
 // registration slid there was held for the rest of the flight: seed 31 held 2 cm a sweep
 // backwards (196 backward steps in 200), seed 11 0.9 m a sweep forwards. A run of three
-// (or five: the same on twelve box seeds) has them stand still; the mixed roadway's smooth
-// stretch begins after hundreds of such sweeps.
+// (or five: the same on twelve box seeds, measured before trust() went per direction) has
+// them stand still; the mixed roadway's smooth stretch begins after hundreds of such sweeps.
 constexpr int kTrustedRun = 3;
 // And only along the directions such a sweep constrains by at least this much (the prior's
 // gate calls a direction below it weak, Config::prior_gate_constraint): the box's floor

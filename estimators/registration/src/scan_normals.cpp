@@ -11,7 +11,7 @@ namespace edgepose::est {
 
 namespace {
 // Pauly et al. 2002 surface variation: thin across the surface, spread along it in two
-// directions (the same tests VoxelMap applies to its voxels' planes).
+// directions (VoxelMap applies the same tests to its planes, with a stricter spread).
 constexpr double kPlanarRatio = 0.1;
 }  // namespace
 
