@@ -427,6 +427,15 @@ std::vector<Eigen::Vector3d> corridor(double length, bool with_arches, unsigned 
   return pts;
 }
 
+// A corridor registration from a prior 0.3 m along the axis, the truth at y 0.05, z -0.03:
+// the axis flagged and kept at the prior, the directions across it corrected.
+void expect_axis_held_at_prior(const IcpResult& r) {
+  EXPECT_NE(degenerate_axes(r.degeneracy, r.T_map_source.rotation()) & 1U, 0U) << "tx flagged";
+  EXPECT_NEAR(r.T_map_source.translation().x(), 0.3, 0.005) << "along the axis the prior is kept, not slid";
+  EXPECT_NEAR(r.T_map_source.translation().y(), 0.05, 0.01) << "across the axis it is corrected";
+  EXPECT_NEAR(r.T_map_source.translation().z(), -0.03, 0.01);
+}
+
 TEST(Icp, FeaturelessCorridorIsDegenerateAlongItsAxisAndHoldsThePrior) {
   const auto target = corridor(20, false);
   VoxelMap map({0.3, 20, 100}, 100000);
@@ -439,10 +448,7 @@ TEST(Icp, FeaturelessCorridorIsDegenerateAlongItsAxisAndHoldsThePrior) {
   prior.translation().x() = 0.3;  // the motion model says 0.3 m along the axis
   IcpResult r = align(source, map, prior, 1.0, 0.3, cfg);
   ASSERT_GE(r.degeneracy.degenerate_count, 1);
-  EXPECT_NE(degenerate_axes(r.degeneracy, r.T_map_source.rotation()) & 1U, 0U) << "tx flagged";
-  EXPECT_NEAR(r.T_map_source.translation().x(), 0.3, 0.005) << "along the axis the prior is kept, not slid";
-  EXPECT_NEAR(r.T_map_source.translation().y(), 0.05, 0.01) << "across the axis it is corrected";
-  EXPECT_NEAR(r.T_map_source.translation().z(), -0.03, 0.01);
+  expect_axis_held_at_prior(r);
 }
 
 TEST(Icp, FeaturesAlongTheCorridorRemoveTheDegeneracy) {
@@ -559,10 +565,7 @@ TEST(Icp, AProbeFindsNoConstraintAlongACorridorWhereTiltedNormalsClaimOne) {
   const IcpResult r = align(scene.source, scene.map, corridor_prior(), 1.0, 0.3, cfg);
   ASSERT_GE(r.degeneracy.degenerate_count, 1);
   EXPECT_GE(r.degeneracy.probed_count, 1);
-  EXPECT_NE(degenerate_axes(r.degeneracy, r.T_map_source.rotation()) & 1U, 0U) << "tx flagged";
-  EXPECT_NEAR(r.T_map_source.translation().x(), 0.3, 0.005) << "along the axis the prior is kept, not slid";
-  EXPECT_NEAR(r.T_map_source.translation().y(), 0.05, 0.01) << "across the axis it is corrected";
-  EXPECT_NEAR(r.T_map_source.translation().z(), -0.03, 0.01);
+  expect_axis_held_at_prior(r);
 }
 
 // The direction held last time is probed along itself when no weak direction lies near it:
@@ -585,10 +588,7 @@ TEST(Icp, AHeldDirectionStaysHeldUntilAProbeAlongItFindsAConstraint) {
               held.T_map_source.translation().x());
   ASSERT_EQ(held.degeneracy.degenerate_count, 1);
   EXPECT_EQ(held.degeneracy.probed_count, 1);
-  EXPECT_NE(degenerate_axes(held.degeneracy, held.T_map_source.rotation()) & 1U, 0U) << "tx flagged";
-  EXPECT_NEAR(held.T_map_source.translation().x(), 0.3, 0.005) << "held at the prior";
-  EXPECT_NEAR(held.T_map_source.translation().y(), 0.05, 0.01) << "across the axis it is corrected";
-  EXPECT_NEAR(held.T_map_source.translation().z(), -0.03, 0.01);
+  expect_axis_held_at_prior(held);
   const Matrix6d& V = held.degeneracy.eigenvectors;
   EXPECT_TRUE((V.transpose() * V).isIdentity(1e-9)) << "the basis stays orthonormal";
 
