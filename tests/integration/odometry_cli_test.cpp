@@ -103,19 +103,18 @@ TEST_P(FeaturelessBox, IsFlaggedAndHoldsTheExternalPrior) {
 }
 
 // Without a prior nothing can give the motion along the axis, but the registration must
-// still say so: the probe of its cost (constraint_probe.hpp) finds the axis's constraint an
-// artefact of the floor's normals and flags the sweep, where the constraint matrix alone
-// flagged 5-19 of 200 (docs/lidar-odometry.md, "The probe"). The estimate then holds the
-// trusted velocity along it (none here: it stands still, flagged), and must not hold a slide.
-// In their first 60 sweeps seeds 5 and 31 stepped back 52 and 55 times before a held direction
-// had to be probed along itself and a motion needed three clear sweeps in a row (then 1 and
-// 4), and seed 17 was flagged on 17 of 59 before the map's planes needed a second spread
-// (then 49); now default, 3, 5, 17, 31 step back 0, 0, 2, 4, 1 times. Seeds 9 and 37 still
-// step back 7 and 6 times in 60 sweeps; issue 3 stays open on them. 60 sweeps under
-// emulation too: the first 15 are the hardest.
+// still say so and must not slide: the probe of its cost (constraint_probe.hpp) finds the
+// axis's constraint an artefact of the floor's normals, and a weak translation that no
+// trusted motion has measured keeps the constant-velocity guess (LidarOdometry::gate). The
+// drone flies from the first sweep, so the estimate stands still, flagged on every sweep.
+// Before that start-up hold these seeds stepped back 0, 0, 2, 7, 4, 1 times in 60 sweeps
+// (seed 37, not here: 6, now 3; docs/lidar-odometry.md). Under emulation (aarch64) at most
+// 10 %: its rounding differs, and which seed steps where moves with the last bit; 60 sweeps
+// there too, the first 15 are the hardest.
 class FeaturelessBoxWithoutPrior : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(FeaturelessBoxWithoutPrior, IsFlagged) {
+TEST_P(FeaturelessBoxWithoutPrior, IsFlaggedAndNeverStepsBack) {
+  const bool emulated = !std::string(EDGEPOSE_CLI_EMULATOR).empty();
   const std::string seed = GetParam();
   const std::string dir = simulate_box("odometry-featureless-noprior", seed, "60");
   ASSERT_FALSE(dir.empty());
@@ -126,11 +125,11 @@ TEST_P(FeaturelessBoxWithoutPrior, IsFlagged) {
   std::printf("featureless box seed '%s' without a prior, 60 sweeps: %s\n  estimate %s\n", seed.c_str(), odo.out.c_str(),
               est.out.c_str());
   const double sweeps = json_number(odo.out, "frames") - 1;
-  EXPECT_GE(json_number(odo.out, "degenerate_frames"), 0.8 * sweeps);
-  EXPECT_LE(json_number(est.out, "backward_steps"), 0.1 * sweeps);
+  EXPECT_GE(json_number(odo.out, "degenerate_frames"), (emulated ? 0.8 : 1.0) * sweeps);
+  EXPECT_LE(json_number(est.out, "backward_steps"), emulated ? 0.1 * sweeps : 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBoxWithoutPrior, ::testing::Values("", "3", "5", "17", "31"), seed_name);
+INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBoxWithoutPrior, ::testing::Values("", "3", "5", "9", "17", "31"), seed_name);
 
 INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBox, ::testing::Values("", "9"), seed_name);
 

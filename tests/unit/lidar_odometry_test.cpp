@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
-// LidarOdometry on a synthetic room with a known motion: which sweeps go into the map.
+// LidarOdometry on synthetic scenes with a known motion: which sweeps go into the map, and
+// what a weakly seen translation keeps.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -11,43 +13,66 @@
 namespace edgepose::est {
 namespace {
 
-// A 12 x 8 x 4 m room with two pillars, its surfaces sampled every 0.1 m (jittered): every
-// direction constrained, so the registration finds the motion and the test can trust it.
+// One face of a box from lo to hi, at `at` along `axis`, sampled every 0.1 m (jittered 1 cm).
+void add_face(std::vector<Eigen::Vector3d>& pts, std::mt19937& rng, int axis, double at, const Eigen::Vector3d& lo,
+              const Eigen::Vector3d& hi) {
+  std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  for (double a = lo(u); a <= hi(u); a += 0.1) {
+    for (double b = lo(v); b <= hi(v); b += 0.1) {
+      Eigen::Vector3d p;
+      p(axis) = at + jitter(rng);
+      p(u) = a + jitter(rng);
+      p(v) = b + jitter(rng);
+      pts.push_back(p);
+    }
+  }
+}
+
+// A 12 x 8 x 4 m room with two pillars: every direction constrained, so the registration
+// finds the motion and the test can trust it.
 std::vector<Eigen::Vector3d> room() {
   std::vector<Eigen::Vector3d> pts;
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> jitter(-0.01, 0.01);
-  const auto face = [&](int axis, double at, Eigen::Vector3d lo, Eigen::Vector3d hi) {
-    const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-    for (double a = lo(u); a <= hi(u); a += 0.1) {
-      for (double b = lo(v); b <= hi(v); b += 0.1) {
-        Eigen::Vector3d p;
-        p(axis) = at + jitter(rng);
-        p(u) = a + jitter(rng);
-        p(v) = b + jitter(rng);
-        pts.push_back(p);
-      }
-    }
-  };
   const Eigen::Vector3d lo(-6, -4, -2), hi(6, 4, 2);
   for (int axis = 0; axis < 3; ++axis) {
-    face(axis, lo(axis), lo, hi);
-    face(axis, hi(axis), lo, hi);
+    add_face(pts, rng, axis, lo(axis), lo, hi);
+    add_face(pts, rng, axis, hi(axis), lo, hi);
   }
   for (const double x : {-2.5, 3.0}) {  // 0.4 m square pillars, floor to ceiling
     const Eigen::Vector3d plo(x - 0.2, 1.0, -2), phi(x + 0.2, 1.4, 2);
     for (int axis = 0; axis < 2; ++axis) {
-      face(axis, plo(axis), plo, phi);
-      face(axis, phi(axis), plo, phi);
+      add_face(pts, rng, axis, plo(axis), plo, phi);
+      add_face(pts, rng, axis, phi(axis), plo, phi);
     }
   }
   return pts;
 }
 
+// A 30 x 4 x 4 m gallery with end walls and no floor or roof but four 1 m tiles of each: its
+// height is seen, but weakly (a few per cent of the points).
+std::vector<Eigen::Vector3d> gallery() {
+  std::vector<Eigen::Vector3d> pts;
+  std::mt19937 rng(5);
+  const Eigen::Vector3d lo(-15, -2, -2), hi(15, 2, 2);
+  for (int axis = 0; axis < 2; ++axis) {
+    add_face(pts, rng, axis, lo(axis), lo, hi);
+    add_face(pts, rng, axis, hi(axis), lo, hi);
+  }
+  for (const double x : {-9.0, -4.0, 3.0, 8.0}) {
+    const Eigen::Vector3d tlo(x, -0.5, -2), thi(x + 1, 0.5, 2);
+    add_face(pts, rng, 2, -2, tlo, thi);
+    add_face(pts, rng, 2, 2, tlo, thi);
+  }
+  return pts;
+}
+
 struct Drive {
-  explicit Drive(const LidarOdometry::Config& config) : odometry(config, {131072, 30000}), scene(room()) {}
-  // The room seen from `sensor` (world from lidar), 0.1 s after the sweep before.
-  LidarOdometry::Result sweep(const Eigen::Isometry3d& sensor) {
+  explicit Drive(const LidarOdometry::Config& config, std::vector<Eigen::Vector3d> seen = room())
+      : odometry(config, {131072, 30000}), scene(std::move(seen)) {}
+  // The scene seen from `sensor` (world from lidar), 0.1 s after the sweep before.
+  LidarOdometry::Result sweep(const Eigen::Isometry3d& sensor,
+                              const std::optional<LidarOdometry::Prior>& prior = std::nullopt) {
     points.clear();
     for (const Eigen::Vector3d& p : scene) {
       const Eigen::Vector3f q = (sensor.inverse() * p).cast<float>();
@@ -56,7 +81,7 @@ struct Drive {
     core::PointsView view{points, core::kFieldXyz, {}};
     view.meta.stamp.t_sample_ns = stamp_ns;
     stamp_ns += 100'000'000;
-    return odometry.update(view);
+    return odometry.update(view, prior);
   }
   LidarOdometry odometry;
   std::vector<Eigen::Vector3d> scene;
@@ -98,6 +123,48 @@ TEST(LidarOdometry, ATurnInPlaceIsMappedAndZeroMapsEverySweep) {
   config.map_every_m = 0;
   Drive every(config);
   for (int k = 0; k < 3; ++k) EXPECT_TRUE(every.sweep(Eigen::Isometry3d(Eigen::Translation3d(0.05 * k, 0, 0))).mapped);
+}
+
+// Without a prior, a weakly seen translation that no clear motion has measured keeps the
+// constant-velocity guess, and says so: the featureless box's axis and height read 0.001-0.1
+// on a young map from the estimate's own noise, and followed, stepped back (LidarOdometry::gate).
+TEST(LidarOdometry, AWeakTranslationNoMotionHasMeasuredKeepsTheGuessAndIsReported) {
+  Drive drive(still_sweeps(), gallery());
+  drive.sweep(Eigen::Isometry3d::Identity());
+  for (int k = 1; k <= 5; ++k) {
+    const Eigen::Isometry3d sensor(Eigen::Translation3d(0.1 * k, 0.0, 0.01 * k));  // rising 1 cm a sweep
+    const LidarOdometry::Result r = drive.sweep(sensor);
+    SCOPED_TRACE(k);
+    EXPECT_EQ(r.status, core::PoseStatus::degenerate);
+    EXPECT_NE(r.degenerate_axes & 0b100, 0) << "tz";
+    EXPECT_NEAR(r.T_world_lidar.translation().x(), sensor.translation().x(), 0.01) << "the axis is seen: end walls";
+    EXPECT_NEAR(r.T_world_lidar.translation().z(), 0.0, 0.002) << "held at the guess (standing still), not followed";
+  }
+}
+
+// The same flight with a flight controller's motion: the height follows the prior.
+TEST(LidarOdometry, AWeakTranslationFollowsAnExternalPrior) {
+  Drive drive(still_sweeps(), gallery());
+  drive.sweep(Eigen::Isometry3d::Identity());
+  const LidarOdometry::Prior step{Eigen::Isometry3d(Eigen::Translation3d(0.1, 0.0, 0.01))};
+  for (int k = 1; k <= 5; ++k) {
+    const Eigen::Isometry3d sensor(Eigen::Translation3d(0.1 * k, 0.0, 0.01 * k));
+    const LidarOdometry::Result r = drive.sweep(sensor, step);
+    SCOPED_TRACE(k);
+    EXPECT_LT((r.T_world_lidar.translation() - sensor.translation()).norm(), 0.005);
+  }
+}
+
+// Where every direction is seen well there is nothing to hold: every sweep is ok.
+TEST(LidarOdometry, AWellSeenMotionIsOkFromTheSecondSweep) {
+  Drive drive(still_sweeps());
+  drive.sweep(Eigen::Isometry3d::Identity());
+  for (int k = 1; k <= 5; ++k) {
+    const LidarOdometry::Result r = drive.sweep(Eigen::Isometry3d(Eigen::Translation3d(0.1 * k, 0.0, 0.01 * k)));
+    SCOPED_TRACE(k);
+    EXPECT_EQ(r.status, core::PoseStatus::ok);
+    EXPECT_EQ(r.degenerate_axes, 0);
+  }
 }
 
 }  // namespace

@@ -62,6 +62,9 @@ constexpr int kTrustedRun = 3;
 // release bar, and the arched roadway's weakest translation, its height, scores a median
 // 0.0017 (mixed roadway) where its axis scores 0.19: their motions are trusted apart.
 constexpr double kTrustedConstraint = 0.06;
+// A translation counts as measured (LidarOdometry::gate) once trusted motions have been taken
+// along it with a summed weight of at least this: half of one taken along it exactly.
+constexpr double kMeasured = 0.5;
 
 void reserve_all(std::vector<Eigen::Vector3d>& v, std::size_t n) { v.reserve(n); }
 }  // namespace
@@ -103,6 +106,7 @@ void LidarOdometry::reset() noexcept {
   second_ = false;
   held_direction_.setZero();
   clear_run_ = 0;
+  measured_.setZero();
 }
 
 std::size_t LidarOdometry::crop(const core::PointsView& sweep) noexcept {
@@ -252,16 +256,18 @@ IcpResult LidarOdometry::register_sweep(const Eigen::Isometry3d& initial, double
   return align(ws_.icp_points, map_, initial, threshold_m, kernel_m, icp, ws_.icp_normals, &nearest_, &icp_deskew_);
 }
 
-void LidarOdometry::gate_by_prior(IcpResult& icp, const Eigen::Isometry3d& predicted) const noexcept {
+void LidarOdometry::gate(IcpResult& icp, const Eigen::Isometry3d& predicted, double gate_m,
+                         bool unmeasured_only) const noexcept {
   for (int i = 0; i < 6; ++i) {
     if (icp.degeneracy.eigenvalues(i) >= config_.prior_gate_constraint) break;  // ascending
     if (!mostly_translation(icp.degeneracy.eigenvectors.col(i))) continue;  // the gate is on position
     const Eigen::Vector3d d = icp.degeneracy.eigenvectors.col(i).head<3>().normalized();
+    if (unmeasured_only && d.dot(measured_ * d) >= kMeasured) continue;
     const double moved = d.dot(icp.T_map_source.translation() - predicted.translation());
-    const double excess = moved - std::clamp(moved, -config_.prior_gate_m, config_.prior_gate_m);
+    const double excess = moved - std::clamp(moved, -gate_m, gate_m);
     if (excess == 0) continue;
     icp.T_map_source.translation() -= excess * d;
-    // Along it the pose now rests on the prior: reported (and its variance) as degenerate.
+    // Along it the pose now rests on the prediction: reported (and its variance) as degenerate.
     icp.degeneracy.degenerate_count = std::max(icp.degeneracy.degenerate_count, i + 1);
   }
 }
@@ -283,6 +289,8 @@ void LidarOdometry::trust(const Eigen::Isometry3d& delta, const Degeneracy& d) n
     if (eig.eigenvalues()(k) < kTrustedConstraint) continue;
     const Eigen::Vector3d u = eig.eigenvectors().col(k);
     trusted_delta_.translation() += u * u.dot(change);
+    const Eigen::Vector3d world = pose_.linear() * u;
+    measured_ += world * world.transpose();
   }
   trusted_delta_.linear() = delta.linear();
 }
@@ -326,10 +334,14 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
   result.threshold_m = threshold_.threshold_m();
   // A constant-velocity guess is worth less than a weak registration; an external prior more,
   // and it gates the registration (with the degeneracy analysis on: 0 turns both off).
-  const bool gated = prior && config_.icp.degeneracy_threshold > 0;
-  const double degeneracy = gated ? config_.prior_degeneracy_threshold : config_.icp.degeneracy_threshold;
+  // Without one, a weak translation keeps the guess until a trusted motion has measured it.
+  const bool analysed = config_.icp.degeneracy_threshold > 0;
+  const double degeneracy = prior && analysed ? config_.prior_degeneracy_threshold : config_.icp.degeneracy_threshold;
+  const auto gate_registration = [&](IcpResult& registered) {
+    if (analysed) gate(registered, predicted, prior ? config_.prior_gate_m : 0.0, !prior);
+  };
   IcpResult icp = register_sweep(predicted, result.threshold_m, degeneracy);
-  if (gated) gate_by_prior(icp, predicted);
+  gate_registration(icp);
   if (config_.deskew && icp.T_map_source.matrix().allFinite()) {
     // The registration deskewed its own sample as it went (IcpDeskew). The map sample is
     // deskewed again with the motion measured when it differs from the predicted one; the
@@ -342,7 +354,7 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
       add_to_map(pose_);
       prepare(ws_.raw_points, ws_.raw_times, measured_twist);  // its prediction knew nothing: new normals
       icp = register_sweep(icp.T_map_source, result.threshold_m, degeneracy);
-      if (gated) gate_by_prior(icp, predicted);
+      gate_registration(icp);
     } else if (differs(measured_twist, map_twist_, kMapRedeskewM, kMapRedeskewRad)) {
       redeskew(measured_twist);
     }

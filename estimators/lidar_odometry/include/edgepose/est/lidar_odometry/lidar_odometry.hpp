@@ -73,6 +73,14 @@ class LidarOdometry {
     /// registration from correcting the prior's own drift on the mixed roadway. 0.06 / 0.02 m
     /// since the 0.15 m map sample, which lifts the box's axis above 0.03; at 0.03 / 0.03 m
     /// 15 sweeps of box seed 9 scored 2.9 % against the prior's 1.67 % (docs/lidar-odometry.md).
+    /// Without a prior the same bar holds the start-up (LidarOdometry::gate with a gate of 0):
+    /// along a translation scoring below it that no trusted motion has measured yet, the pose
+    /// keeps the constant-velocity guess and the direction is reported degenerate. The
+    /// featureless box's axis and height score 0.001-0.1 on a young map, from floor normals
+    /// tilted by the estimate's own noise; left free they stepped back on 14 of 18 seeds (52
+    /// steps), held 3 times on 24 seeds (all seed 37's), where 0.03 or 0.045 left 39 or 7 on
+    /// six of them. The roadway with features holds its height on 11 of its first 30 sweeps
+    /// (docs/lidar-odometry.md, "The start-up hold").
     double prior_gate_constraint = 0.06;
     double prior_gate_m = 0.02;
     double kernel_scale_m = 0.0;   ///< robust kernel width; 0: a third of the correspondence threshold (KISS-ICP)
@@ -191,9 +199,12 @@ class LidarOdometry {
   };
   std::size_t add_to_map(const Eigen::Isometry3d& pose) noexcept;
   IcpResult register_sweep(const Eigen::Isometry3d& initial, double threshold_m, double degeneracy_threshold) noexcept;
-  /// The prior's innovation gate (Config::prior_gate_m): along weakly constrained directions,
-  /// moves the registered pose back to within the gate of the prior's prediction.
-  void gate_by_prior(IcpResult& icp, const Eigen::Isometry3d& predicted) const noexcept;
+  /// Along translations the registration constrains below Config::prior_gate_constraint,
+  /// moves the registered pose back to within gate_m of the prediction and reports them
+  /// degenerate where it moved it: the external prior's innovation gate (prior_gate_m), and
+  /// without a prior the start-up hold (gate 0, only along translations no trusted motion
+  /// has measured yet, measured_).
+  void gate(IcpResult& icp, const Eigen::Isometry3d& predicted, double gate_m, bool unmeasured_only) const noexcept;
   /// Takes a clearly measured motion (`delta`, registered with constraint `d`) as the trusted
   /// one along the translations it constrains by kTrustedConstraint; elsewhere the trusted
   /// translation stays the one measured last where they were.
@@ -222,6 +233,8 @@ class LidarOdometry {
   // every direction was clearly constrained (clearly_constrained()); clear_run_ counts them.
   Eigen::Isometry3d trusted_delta_ = Eigen::Isometry3d::Identity();
   int clear_run_ = 0;
+  // The world translations along which trust() has taken a motion: the sum of u u^T.
+  Eigen::Matrix3d measured_ = Eigen::Matrix3d::Zero();
 };
 
 }  // namespace edgepose::est
