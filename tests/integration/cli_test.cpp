@@ -83,15 +83,13 @@ TEST(Cli, HostSimRunsAndWritesOnePoseLinePerFrame) {
   EXPECT_NE(r.err.find("host-sim: "), std::string::npos) << "a status line";
   std::istringstream csv(read_bytes(dir + "/out/host-sim-poses.csv"));
   std::string line;
-  int fresh = 0;
+  int ok = 0;
   int lost = 0;
   while (std::getline(csv, line)) {
-    fresh += line.find(",ok,") != std::string::npos || line.find(",degenerate,") != std::string::npos;
+    ok += line.find(",ok,") != std::string::npos;
     lost += line.find(",lost,") != std::string::npos;
   }
-  // Fresh estimates, ok or degenerate: without a prior the first sweeps hold the weakly seen
-  // height at the constant-velocity guess until a motion measures it, and say so.
-  EXPECT_EQ(fresh, 12);
+  EXPECT_EQ(ok, 12);
   EXPECT_EQ(lost, 1) << "the final status-only message";
   // The odometry's pose, not a placeholder: sweep 11 where the simulator flew. Height is the
   // weakest direction in the roadway (6 cm off here, docs/lidar-odometry.md): 10 cm allowed.

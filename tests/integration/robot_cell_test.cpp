@@ -140,10 +140,7 @@ void expect_peer_saw_the_estimates(const std::string& results_path, const std::s
   std::size_t checked = 0;
   for (std::string line; std::getline(in, line);) {
     const nlohmann::json r = nlohmann::json::parse(line);
-    // A fresh estimate (ok 0, or degenerate 2: the odometry's first sweeps hold the weakly
-    // seen height until a motion measures it), the status of the estimate it matches.
-    const int status = r["status"].get<int>();
-    ASSERT_TRUE(status == 0 || status == 2) << line;
+    ASSERT_EQ(r["status"].get<int>(), 0) << line;
     const auto latency_us = r["latency_us"].get<std::int64_t>();
     const auto values = r["values"].get<std::vector<double>>();
     // Latencies repeat at 1 us resolution (the placeholder estimator takes about as long each
@@ -164,7 +161,7 @@ void expect_peer_saw_the_estimates(const std::string& results_path, const std::s
     for (const EstimatedPose& e : estimates) {
       if (e.latency_ns / 1000 != latency_us || (e.status != "ok" && e.status != "degenerate")) continue;
       ++candidates;
-      matched = matched || (equals(e) && (e.status == "ok" ? 0 : 2) == status);
+      matched = matched || equals(e);
     }
     ASSERT_GT(candidates, 0u) << "no estimate with latency " << latency_us << " us: " << line;
     EXPECT_TRUE(matched) << c.name << ": none of the " << candidates << " estimates with latency " << latency_us

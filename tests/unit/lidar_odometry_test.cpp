@@ -49,16 +49,14 @@ std::vector<Eigen::Vector3d> room() {
   return pts;
 }
 
-// A 30 x 4 x 4 m gallery with end walls and no floor or roof but four 1 m tiles of each: its
-// height is seen, but weakly (a few per cent of the points).
+// A 30 x 4 x 4 m gallery, open at both ends (its axis is not seen at all), with no floor or
+// roof but four 1 m tiles of each: its height is seen, but weakly (a few per cent of the points).
 std::vector<Eigen::Vector3d> gallery() {
   std::vector<Eigen::Vector3d> pts;
   std::mt19937 rng(5);
   const Eigen::Vector3d lo(-15, -2, -2), hi(15, 2, 2);
-  for (int axis = 0; axis < 2; ++axis) {
-    add_face(pts, rng, axis, lo(axis), lo, hi);
-    add_face(pts, rng, axis, hi(axis), lo, hi);
-  }
+  add_face(pts, rng, 1, lo(1), lo, hi);
+  add_face(pts, rng, 1, hi(1), lo, hi);
   for (const double x : {-9.0, -4.0, 3.0, 8.0}) {
     const Eigen::Vector3d tlo(x, -0.5, -2), thi(x + 1, 0.5, 2);
     add_face(pts, rng, 2, -2, tlo, thi);
@@ -125,19 +123,20 @@ TEST(LidarOdometry, ATurnInPlaceIsMappedAndZeroMapsEverySweep) {
   for (int k = 0; k < 3; ++k) EXPECT_TRUE(every.sweep(Eigen::Isometry3d(Eigen::Translation3d(0.05 * k, 0, 0))).mapped);
 }
 
-// Without a prior, a weakly seen translation that no clear motion has measured keeps the
-// constant-velocity guess, and says so: the featureless box's axis and height read 0.001-0.1
-// on a young map from the estimate's own noise, and followed, stepped back (LidarOdometry::gate).
+// Without a prior, once a registration has found a direction it cannot see (here the axis), a
+// weakly seen translation that no clear motion has measured keeps the constant-velocity
+// guess, and says so: the featureless box's axis and height read 0.001-0.1 on a young map from
+// the estimate's own noise, and followed, stepped back (LidarOdometry::gate).
 TEST(LidarOdometry, AWeakTranslationNoMotionHasMeasuredKeepsTheGuessAndIsReported) {
   Drive drive(still_sweeps(), gallery());
   drive.sweep(Eigen::Isometry3d::Identity());
   for (int k = 1; k <= 5; ++k) {
-    const Eigen::Isometry3d sensor(Eigen::Translation3d(0.1 * k, 0.0, 0.01 * k));  // rising 1 cm a sweep
+    const Eigen::Isometry3d sensor(Eigen::Translation3d(0.0, 0.0, 0.01 * k));  // rising 1 cm a sweep
     const LidarOdometry::Result r = drive.sweep(sensor);
     SCOPED_TRACE(k);
     EXPECT_EQ(r.status, core::PoseStatus::degenerate);
-    EXPECT_NE(r.degenerate_axes & 0b100, 0) << "tz";
-    EXPECT_NEAR(r.T_world_lidar.translation().x(), sensor.translation().x(), 0.01) << "the axis is seen: end walls";
+    EXPECT_EQ(r.degenerate_axes & 0b101, 0b101) << "tx (not seen) and tz (held)";
+    EXPECT_NEAR(r.T_world_lidar.translation().y(), 0.0, 0.005) << "across is seen: the walls";
     EXPECT_NEAR(r.T_world_lidar.translation().z(), 0.0, 0.002) << "held at the guess (standing still), not followed";
   }
 }
@@ -146,9 +145,9 @@ TEST(LidarOdometry, AWeakTranslationNoMotionHasMeasuredKeepsTheGuessAndIsReporte
 TEST(LidarOdometry, AWeakTranslationFollowsAnExternalPrior) {
   Drive drive(still_sweeps(), gallery());
   drive.sweep(Eigen::Isometry3d::Identity());
-  const LidarOdometry::Prior step{Eigen::Isometry3d(Eigen::Translation3d(0.1, 0.0, 0.01))};
+  const LidarOdometry::Prior step{Eigen::Isometry3d(Eigen::Translation3d(0.0, 0.0, 0.01))};
   for (int k = 1; k <= 5; ++k) {
-    const Eigen::Isometry3d sensor(Eigen::Translation3d(0.1 * k, 0.0, 0.01 * k));
+    const Eigen::Isometry3d sensor(Eigen::Translation3d(0.0, 0.0, 0.01 * k));
     const LidarOdometry::Result r = drive.sweep(sensor, step);
     SCOPED_TRACE(k);
     EXPECT_LT((r.T_world_lidar.translation() - sensor.translation()).norm(), 0.005);

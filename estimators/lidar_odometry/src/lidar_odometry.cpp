@@ -107,6 +107,7 @@ void LidarOdometry::reset() noexcept {
   held_direction_.setZero();
   clear_run_ = 0;
   measured_.setZero();
+  seen_degenerate_ = false;
 }
 
 std::size_t LidarOdometry::crop(const core::PointsView& sweep) noexcept {
@@ -334,11 +335,18 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
   result.threshold_m = threshold_.threshold_m();
   // A constant-velocity guess is worth less than a weak registration; an external prior more,
   // and it gates the registration (with the degeneracy analysis on: 0 turns both off).
-  // Without one, a weak translation keeps the guess until a trusted motion has measured it.
+  // Without one, once a registration has found a direction it cannot see, a weak translation
+  // keeps the guess until a trusted motion has measured it.
   const bool analysed = config_.icp.degeneracy_threshold > 0;
   const double degeneracy = prior && analysed ? config_.prior_degeneracy_threshold : config_.icp.degeneracy_threshold;
   const auto gate_registration = [&](IcpResult& registered) {
-    if (analysed) gate(registered, predicted, prior ? config_.prior_gate_m : 0.0, !prior);
+    if (!analysed) return;
+    if (prior) {
+      gate(registered, predicted, config_.prior_gate_m, false);
+      return;
+    }
+    seen_degenerate_ = seen_degenerate_ || registered.degeneracy.degenerate_count > 0;
+    if (seen_degenerate_) gate(registered, predicted, 0.0, true);
   };
   IcpResult icp = register_sweep(predicted, result.threshold_m, degeneracy);
   gate_registration(icp);

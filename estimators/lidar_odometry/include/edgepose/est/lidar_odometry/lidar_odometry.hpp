@@ -73,14 +73,14 @@ class LidarOdometry {
     /// registration from correcting the prior's own drift on the mixed roadway. 0.06 / 0.02 m
     /// since the 0.15 m map sample, which lifts the box's axis above 0.03; at 0.03 / 0.03 m
     /// 15 sweeps of box seed 9 scored 2.9 % against the prior's 1.67 % (docs/lidar-odometry.md).
-    /// Without a prior the same bar holds the start-up (LidarOdometry::gate with a gate of 0):
-    /// along a translation scoring below it that no trusted motion has measured yet, the pose
-    /// keeps the constant-velocity guess and the direction is reported degenerate. The
-    /// featureless box's axis and height score 0.001-0.1 on a young map, from floor normals
-    /// tilted by the estimate's own noise; left free they stepped back on 14 of 18 seeds (52
-    /// steps), held 3 times on 24 seeds (all seed 37's), where 0.03 or 0.045 left 39 or 7 on
-    /// six of them. The roadway with features holds its height on 11 of its first 30 sweeps
-    /// (docs/lidar-odometry.md, "The start-up hold").
+    /// Without a prior the same bar holds the start-up (LidarOdometry::gate with a gate of 0),
+    /// once a registration has found a degenerate direction: along a translation scoring below
+    /// it that no trusted motion has measured yet, the pose keeps the constant-velocity guess
+    /// and the direction is reported degenerate. The featureless box's axis and height score
+    /// 0.001-0.1 on a young map, from floor normals tilted by the estimate's own noise; left
+    /// free they stepped back on 14 of 18 seeds (52 steps), held 3 times on 24 seeds (all
+    /// seed 37's), where 0.03 or 0.045 left 39 or 7 on six of them (docs/lidar-odometry.md,
+    /// "The start-up hold").
     double prior_gate_constraint = 0.06;
     double prior_gate_m = 0.02;
     double kernel_scale_m = 0.0;   ///< robust kernel width; 0: a third of the correspondence threshold (KISS-ICP)
@@ -235,6 +235,10 @@ class LidarOdometry {
   int clear_run_ = 0;
   // The world translations along which trust() has taken a motion: the sum of u u^T.
   Eigen::Matrix3d measured_ = Eigen::Matrix3d::Zero();
+  // Whether a registration has found a degenerate direction: from then on, without a prior,
+  // gate() holds the weak translations not yet measured (where the scene has shown that it
+  // can fail to constrain, a weak constraint may be one that is not there).
+  bool seen_degenerate_ = false;
 };
 
 }  // namespace edgepose::est
