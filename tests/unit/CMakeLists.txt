@@ -5,5 +5,6 @@ edgepose_test(unit_replay_formats LABEL unit
               DEPS edgepose::hal_replay edgepose_test_support)
 edgepose_test(unit_board_file LABEL unit SOURCES board_file_test.cpp trajectory_metrics_test.cpp DEPS edgepose::runtime edgepose_test_support)
 edgepose_test(unit_registration LABEL unit SOURCES registration_test.cpp DEPS edgepose::est_registration edgepose_test_support)
-edgepose_test(unit_lidar_odometry LABEL unit SOURCES deskew_test.cpp lidar_odometry_test.cpp DEPS edgepose::est_lidar_odometry)
+edgepose_test(unit_lidar_odometry LABEL unit SOURCES deskew_test.cpp lidar_odometry_test.cpp lidar_odometry_roadway_test.cpp
+              DEPS edgepose::est_lidar_odometry edgepose::tunnel_sim)
 edgepose_test(unit_cell_runtime LABEL unit SOURCES modbus_cell_sink_test.cpp stall_watchdog_test.cpp DEPS edgepose::runtime edgepose::hal_mock)
