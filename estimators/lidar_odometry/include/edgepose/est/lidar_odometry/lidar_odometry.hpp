@@ -202,8 +202,8 @@ class LidarOdometry {
   /// Along translations the registration constrains below Config::prior_gate_constraint,
   /// moves the registered pose back to within gate_m of the prediction and reports them
   /// degenerate where it moved it: the external prior's innovation gate (prior_gate_m), and
-  /// without a prior the start-up hold (gate 0, only along translations no trusted motion
-  /// has measured yet, measured_).
+  /// without a prior, once seen_degenerate_, the start-up hold (gate 0, only along
+  /// translations no trusted motion has measured yet, measured_).
   void gate(IcpResult& icp, const Eigen::Isometry3d& predicted, double gate_m, bool unmeasured_only) const noexcept;
   /// Takes a clearly measured motion (`delta`, registered with constraint `d`) as the trusted
   /// one along the translations it constrains by kTrustedConstraint; elsewhere the trusted
