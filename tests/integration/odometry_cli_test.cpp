@@ -107,8 +107,9 @@ TEST_P(FeaturelessBox, IsFlaggedAndHoldsTheExternalPrior) {
 // axis's constraint an artefact of the floor's normals, and a weak translation that no
 // trusted motion has measured keeps the constant-velocity guess (LidarOdometry::gate). The
 // drone flies from the first sweep, so the estimate stands still, flagged on every sweep.
-// Before that start-up hold these seeds stepped back 0, 0, 2, 7, 4, 1 times in 60 sweeps
-// (seed 37, not here: 6, now 3; docs/lidar-odometry.md). Under emulation (aarch64) at most
+// Before that start-up hold these seeds stepped back 0, 0, 2, 7, 4, 1 and 6 times in 60
+// sweeps; seed 37 still 3 times with it, until what a direction let go catches up on was no
+// longer kept as a velocity (docs/lidar-odometry.md). Under emulation (aarch64) at most
 // 10 %: its rounding differs, and which seed steps where moves with the last bit; 60 sweeps
 // there too, the first 15 are the hardest.
 class FeaturelessBoxWithoutPrior : public ::testing::TestWithParam<const char*> {};
@@ -129,7 +130,7 @@ TEST_P(FeaturelessBoxWithoutPrior, IsFlaggedAndNeverStepsBack) {
   EXPECT_LE(json_number(est.out, "backward_steps"), emulated ? 0.1 * sweeps : 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBoxWithoutPrior, ::testing::Values("", "3", "5", "9", "17", "31"), seed_name);
+INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBoxWithoutPrior, ::testing::Values("", "3", "5", "9", "17", "31", "37"), seed_name);
 
 INSTANTIATE_TEST_SUITE_P(Seeds, FeaturelessBox, ::testing::Values("", "9"), seed_name);
 

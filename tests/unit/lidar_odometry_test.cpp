@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <initializer_list>
 #include <optional>
 #include <random>
 #include <vector>
@@ -50,14 +51,15 @@ std::vector<Eigen::Vector3d> room() {
 }
 
 // A 30 x 4 x 4 m gallery, open at both ends (its axis is not seen at all), with no floor or
-// roof but four 1 m tiles of each: its height is seen, but weakly (a few per cent of the points).
-std::vector<Eigen::Vector3d> gallery() {
+// roof but 1 m tiles of each starting at `tiles_at`: with the four default ones its height is
+// seen, but weakly (a few per cent of the points).
+std::vector<Eigen::Vector3d> gallery(std::initializer_list<double> tiles_at = {-9.0, -4.0, 3.0, 8.0}) {
   std::vector<Eigen::Vector3d> pts;
   std::mt19937 rng(5);
   const Eigen::Vector3d lo(-15, -2, -2), hi(15, 2, 2);
   add_face(pts, rng, 1, lo(1), lo, hi);
   add_face(pts, rng, 1, hi(1), lo, hi);
-  for (const double x : {-9.0, -4.0, 3.0, 8.0}) {
+  for (const double x : tiles_at) {
     const Eigen::Vector3d tlo(x, -0.5, -2), thi(x + 1, 0.5, 2);
     add_face(pts, rng, 2, -2, tlo, thi);
     add_face(pts, rng, 2, 2, tlo, thi);
@@ -138,6 +140,30 @@ TEST(LidarOdometry, AWeakTranslationNoMotionHasMeasuredKeepsTheGuessAndIsReporte
     EXPECT_EQ(r.degenerate_axes & 0b101, 0b101) << "tx (not seen) and tz (held)";
     EXPECT_NEAR(r.T_world_lidar.translation().y(), 0.0, 0.005) << "across is seen: the walls";
     EXPECT_NEAR(r.T_world_lidar.translation().z(), 0.0, 0.002) << "held at the guess (standing still), not followed";
+  }
+}
+
+// A weak translation the hold lets go (here the height, once floor and roof are seen all
+// along) catches up with what it missed while held; that catch-up is no velocity, and where
+// the hold takes the direction again it keeps the sensor where the catch-up left it. Kept as
+// the next guess, one catch-up in the featureless box was held on and fell back 20 cm.
+TEST(LidarOdometry, WhatAWeakTranslationCaughtUpOnceLetGoIsNoVelocity) {
+  const std::vector<Eigen::Vector3d> tiled = gallery({-13.0, -11.0, -9.0, -7.0, -5.0, -3.0, -1.0, 1.0, 3.0, 5.0, 7.0, 9.0, 11.0});
+  Drive drive(still_sweeps(), tiled);
+  drive.sweep(Eigen::Isometry3d::Identity());
+  const Eigen::Isometry3d raised(Eigen::Translation3d(0.0, 0.0, 0.05));
+  drive.scene = gallery();
+  ASSERT_TRUE(drive.sweep(raised).degenerate_axes & 0b100) << "held: the height not yet followed";
+  drive.scene = tiled;
+  const LidarOdometry::Result let_go = drive.sweep(raised);
+  ASSERT_FALSE(let_go.degenerate_axes & 0b100) << "floor and roof all along: the height is seen";
+  ASSERT_NEAR(let_go.T_world_lidar.translation().z(), 0.05, 0.005) << "caught up";
+  drive.scene = gallery();
+  for (int k = 0; k < 3; ++k) {
+    const LidarOdometry::Result r = drive.sweep(raised);  // hovering
+    SCOPED_TRACE(k);
+    EXPECT_TRUE(r.degenerate_axes & 0b100) << "held again";
+    EXPECT_NEAR(r.T_world_lidar.translation().z(), 0.05, 0.005) << "where the catch-up left it, not 5 cm a sweep on";
   }
 }
 

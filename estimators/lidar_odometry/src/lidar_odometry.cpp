@@ -107,6 +107,7 @@ void LidarOdometry::reset() noexcept {
   held_direction_.setZero();
   clear_run_ = 0;
   measured_.setZero();
+  start_up_held_ = {};
   seen_degenerate_ = false;
 }
 
@@ -257,10 +258,12 @@ IcpResult LidarOdometry::register_sweep(const Eigen::Isometry3d& initial, double
   return align(ws_.icp_points, map_, initial, threshold_m, kernel_m, icp, ws_.icp_normals, &nearest_, &icp_deskew_);
 }
 
-void LidarOdometry::gate(IcpResult& icp, const Eigen::Isometry3d& predicted, double gate_m,
-                         bool unmeasured_only) const noexcept {
+LidarOdometry::Held LidarOdometry::gate(IcpResult& icp, const Eigen::Isometry3d& predicted, double gate_m,
+                                        bool unmeasured_only) const noexcept {
+  Held held;
   for (int i = 0; i < 6; ++i) {
-    if (icp.degeneracy.eigenvalues(i) >= config_.prior_gate_constraint) break;  // ascending
+    // Not a break: a probed direction's value stands in for its eigenvalue, out of order.
+    if (icp.degeneracy.eigenvalues(i) >= config_.prior_gate_constraint) continue;
     if (!mostly_translation(icp.degeneracy.eigenvectors.col(i))) continue;  // the gate is on position
     const Eigen::Vector3d d = icp.degeneracy.eigenvectors.col(i).head<3>().normalized();
     if (unmeasured_only && d.dot(measured_ * d) >= kMeasured) continue;
@@ -268,9 +271,11 @@ void LidarOdometry::gate(IcpResult& icp, const Eigen::Isometry3d& predicted, dou
     const double excess = moved - std::clamp(moved, -gate_m, gate_m);
     if (excess == 0) continue;
     icp.T_map_source.translation() -= excess * d;
+    held.directions[static_cast<std::size_t>(held.count++)] = d;
     // Along it the pose now rests on the prediction: reported (and its variance) as degenerate.
     icp.degeneracy.degenerate_count = std::max(icp.degeneracy.degenerate_count, i + 1);
   }
+  return held;
 }
 
 void LidarOdometry::trust(const Eigen::Isometry3d& delta, const Degeneracy& d) noexcept {
@@ -339,6 +344,7 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
   // keeps the guess until a trusted motion has measured it.
   const bool analysed = config_.icp.degeneracy_threshold > 0;
   const double degeneracy = prior && analysed ? config_.prior_degeneracy_threshold : config_.icp.degeneracy_threshold;
+  Held start_up_held;  // what the start-up hold held, for the velocity it keeps
   const auto gate_registration = [&](IcpResult& registered) {
     if (!analysed) return;
     if (prior) {
@@ -346,7 +352,7 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
       return;
     }
     seen_degenerate_ = seen_degenerate_ || registered.degeneracy.degenerate_count > 0;
-    if (seen_degenerate_) gate(registered, predicted, 0.0, true);
+    if (seen_degenerate_) start_up_held = gate(registered, predicted, 0.0, true);
   };
   IcpResult icp = register_sweep(predicted, result.threshold_m, degeneracy);
   gate_registration(icp);
@@ -418,10 +424,19 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
     Eigen::Isometry3d delta = pose_.inverse() * result.T_world_lidar;
     const Eigen::Vector3d held_now = held_translation(icp.degeneracy);
     const Eigen::Vector3d held = held_now.isZero(0) ? held_direction_ : held_now;
-    if (!held.isZero(0)) {
-      const Eigen::Vector3d u = pose_.linear().transpose() * held;  // in the lidar frame of the last sweep
+    const auto keep_trusted = [&](const Eigen::Vector3d& world) {
+      const Eigen::Vector3d u = pose_.linear().transpose() * world;  // in the lidar frame of the last sweep
       delta.translation() += u * u.dot(trusted_delta_.translation() - delta.translation());
-    }
+    };
+    if (!held.isZero(0)) keep_trusted(held);
+    // So too along what the start-up hold holds now or held on the last sweep: a direction
+    // let go catches up on what it missed while held, and that is no velocity. Kept as one,
+    // the featureless box's height (seed 37) caught up 9 cm on a sweep it read 0.065, went on
+    // at 10 cm a sweep while held, fell back 20 cm when let go, and its eigenvector, tilted
+    // 7 deg into the axis, took the estimate 3.5 cm backwards.
+    for (int k = 0; k < start_up_held.count; ++k) keep_trusted(start_up_held.directions[static_cast<std::size_t>(k)]);
+    for (int k = 0; k < start_up_held_.count; ++k) keep_trusted(start_up_held_.directions[static_cast<std::size_t>(k)]);
+    start_up_held_ = start_up_held;
     clear_run_ = clearly_constrained(icp.degeneracy, config_.icp) ? clear_run_ + 1 : 0;
     if (clear_run_ >= kTrustedRun) trust(delta, icp.degeneracy);
     last_delta_ = delta;

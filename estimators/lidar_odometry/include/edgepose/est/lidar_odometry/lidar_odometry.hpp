@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -204,7 +205,12 @@ class LidarOdometry {
   /// degenerate where it moved it: the external prior's innovation gate (prior_gate_m), and
   /// without a prior, once seen_degenerate_, the start-up hold (gate 0, only along
   /// translations no trusted motion has measured yet, measured_).
-  void gate(IcpResult& icp, const Eigen::Isometry3d& predicted, double gate_m, bool unmeasured_only) const noexcept;
+  /// Returns what it held: the world translations it moved the pose back along.
+  struct Held {
+    std::array<Eigen::Vector3d, 6> directions{};
+    int count = 0;
+  };
+  Held gate(IcpResult& icp, const Eigen::Isometry3d& predicted, double gate_m, bool unmeasured_only) const noexcept;
   /// Takes a clearly measured motion (`delta`, registered with constraint `d`) as the trusted
   /// one along the translations it constrains by kTrustedConstraint; elsewhere the trusted
   /// translation stays the one measured last where they were.
@@ -239,6 +245,7 @@ class LidarOdometry {
   // gate() holds the weak translations not yet measured (where the scene has shown that it
   // can fail to constrain, a weak constraint may be one that is not there).
   bool seen_degenerate_ = false;
+  Held start_up_held_;  // by the last sweep's gate()
 };
 
 }  // namespace edgepose::est
