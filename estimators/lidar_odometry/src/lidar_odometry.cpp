@@ -262,7 +262,8 @@ LidarOdometry::Held LidarOdometry::gate(IcpResult& icp, const Eigen::Isometry3d&
                                         bool unmeasured_only) const noexcept {
   Held held;
   for (int i = 0; i < 6; ++i) {
-    // Not a break: a probed direction's value stands in for its eigenvalue, out of order.
+    // Not a break: a probed direction's value stands in for its eigenvalue, out of order
+    // (a direction before a held one is then reported degenerate with it: said, not hidden).
     if (icp.degeneracy.eigenvalues(i) >= config_.prior_gate_constraint) continue;
     if (!mostly_translation(icp.degeneracy.eigenvectors.col(i))) continue;  // the gate is on position
     const Eigen::Vector3d d = icp.degeneracy.eigenvectors.col(i).head<3>().normalized();
