@@ -272,7 +272,7 @@ LidarOdometry::Held LidarOdometry::gate(IcpResult& icp, const Eigen::Isometry3d&
     const double excess = moved - std::clamp(moved, -gate_m, gate_m);
     if (excess == 0) continue;
     icp.T_map_source.translation() -= excess * d;
-    held.directions[static_cast<std::size_t>(held.count++)] = d;
+    held.directions[held.count++] = d;
     // Along it the pose now rests on the prediction: reported (and its variance) as degenerate.
     icp.degeneracy.degenerate_count = std::max(icp.degeneracy.degenerate_count, i + 1);
   }
@@ -435,8 +435,8 @@ LidarOdometry::Result LidarOdometry::update(const core::PointsView& sweep, const
     // the featureless box's height (seed 37) caught up 9 cm on a sweep it read 0.065, went on
     // at 10 cm a sweep while held, fell back 20 cm when let go, and its eigenvector, tilted
     // 7 deg into the axis, took the estimate 3.5 cm backwards.
-    for (int k = 0; k < start_up_held.count; ++k) keep_trusted(start_up_held.directions[static_cast<std::size_t>(k)]);
-    for (int k = 0; k < start_up_held_.count; ++k) keep_trusted(start_up_held_.directions[static_cast<std::size_t>(k)]);
+    for (const Eigen::Vector3d& d : start_up_held.all()) keep_trusted(d);
+    for (const Eigen::Vector3d& d : start_up_held_.all()) keep_trusted(d);
     start_up_held_ = start_up_held;
     clear_run_ = clearly_constrained(icp.degeneracy, config_.icp) ? clear_run_ + 1 : 0;
     if (clear_run_ >= kTrustedRun) trust(delta, icp.degeneracy);

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "edgepose/core/pose.hpp"
@@ -208,7 +209,8 @@ class LidarOdometry {
   /// Returns what it held: the world translations it moved the pose back along.
   struct Held {
     std::array<Eigen::Vector3d, 6> directions{};
-    int count = 0;
+    std::size_t count = 0;
+    std::span<const Eigen::Vector3d> all() const noexcept { return {directions.data(), count}; }
   };
   Held gate(IcpResult& icp, const Eigen::Isometry3d& predicted, double gate_m, bool unmeasured_only) const noexcept;
   /// Takes a clearly measured motion (`delta`, registered with constraint `d`) as the trusted
