@@ -81,8 +81,8 @@ class LidarOdometry {
     /// and the direction is reported degenerate. The featureless box's axis and height score
     /// 0.001-0.1 on a young map, from floor normals tilted by the estimate's own noise; left
     /// free they stepped back on 14 of 18 seeds (52 steps), held 3 times on 24 seeds (all
-    /// seed 37's), where 0.03 or 0.045 left 39 or 7 on six of them (docs/lidar-odometry.md,
-    /// "The start-up hold").
+    /// seed 37's; twice since the release rule, LidarOdometry::update), where 0.03 or 0.045
+    /// left 39 or 7 on six of them (docs/lidar-odometry.md, "The start-up hold").
     double prior_gate_constraint = 0.06;
     double prior_gate_m = 0.02;
     double kernel_scale_m = 0.0;   ///< robust kernel width; 0: a third of the correspondence threshold (KISS-ICP)
